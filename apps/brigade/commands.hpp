@@ -1,0 +1,20 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app and leaves the work to run after parsing.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace brigade::app {
+
+/// The action chosen on the command line; returns the exit code.
+using Action = std::function<int()>;
+
+void addEvalCommand(CLI::App& app, Action& action);
+void addMapCommand(CLI::App& app, Action& action);
+
+/// Prints `j` to stdout, indented, with a final newline.
+void printJson(const nlohmann::json& j);
+
+}  // namespace brigade::app

@@ -1,0 +1,77 @@
+// brigade map info: what an OctoMap holds and what our grids make of it.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "brigade/core/clock.hpp"
+#include "brigade/io/octomap_io.hpp"
+#include "brigade/map/distance_field.hpp"
+#include "commands.hpp"
+
+namespace brigade::app {
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void addMapCommand(CLI::App& app, Action& action) {
+  auto* map = app.add_subcommand("map", "Prior maps: inspect OctoMaps and the grids built from them");
+  map->require_subcommand(1);
+  auto* info = map->add_subcommand("info", "Counts, bounds, dense grid and distance field of an OctoMap .bt");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  info->add_option("--map", *path, "OctoMap binary tree (.bt)")->required()->check(CLI::ExistingFile);
+  info->add_flag("--json", *json, "print the result as JSON");
+  info->callback([path, json, &action] {
+    action = [path, json] {
+      Stopwatch load_watch;
+      const auto leaves = io::readOctomap(*path);
+      const double load_ms = load_watch.milliseconds();
+      Stopwatch grid_watch;
+      const auto grid = map::voxelGridFromOctomap(leaves);
+      const double grid_ms = grid_watch.milliseconds();
+      Stopwatch edt_watch;
+      const auto field = map::computeDistanceField(grid);
+      const double edt_ms = edt_watch.milliseconds();
+      Eigen::Vector3d lo, hi;
+      leaves.occupiedBounds(lo, hi);
+      const auto& g = grid.geometry();
+      float max_clearance = 0;
+      for (float d : field.values()) max_clearance = std::max(max_clearance, d);
+      const nlohmann::json j = {
+          {"map", *path},
+          {"resolution_m", leaves.resolution},
+          {"occupied_leaves", leaves.occupied.size()},
+          {"free_leaves", leaves.free.size()},
+          {"occupied_cells", grid.count(map::CellState::Occupied)},
+          {"free_cells", grid.count(map::CellState::Free)},
+          {"unknown_cells", grid.count(map::CellState::Unknown)},
+          {"occupied_bounds_min", vec(lo)},
+          {"occupied_bounds_max", vec(hi)},
+          {"grid_origin", vec(g.origin)},
+          {"grid_size", {g.size.x(), g.size.y(), g.size.z()}},
+          {"grid_cells", g.cellCount()},
+          {"max_clearance_m", max_clearance},
+          {"load_ms", load_ms},
+          {"grid_ms", grid_ms},
+          {"distance_field_ms", edt_ms},
+      };
+      if (*json) {
+        printJson(j);
+      } else {
+        std::cout << fmt::format(
+            "{}\n  resolution      {} m\n  occupied leaves {} ({} cells once expanded)\n  free leaves     {}\n"
+            "  occupied bounds x [{:.2f}, {:.2f}]  y [{:.2f}, {:.2f}]  z [{:.2f}, {:.2f}]\n"
+            "  dense grid      {} x {} x {} = {} cells ({} unknown)\n"
+            "  distance field  {:.0f} ms (largest clearance {:.2f} m)\n",
+            *path, leaves.resolution, leaves.occupied.size(), grid.count(map::CellState::Occupied), leaves.free.size(),
+            lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z(), g.size.x(), g.size.y(), g.size.z(), g.cellCount(),
+            grid.count(map::CellState::Unknown), edt_ms, max_clearance);
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace brigade::app

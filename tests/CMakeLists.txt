@@ -1,0 +1,49 @@
+# Integration tests: the program as users run it, and the build graph against DESIGN.md.
+
+# The dependency direction of DESIGN.md section 2, checked on the targets' real link lists.
+add_test(NAME module_graph
+         COMMAND ${CMAKE_COMMAND} -DGRAPH=${CMAKE_BINARY_DIR}/module_graph.cmake
+                 -DRULES=${CMAKE_CURRENT_SOURCE_DIR}/module_rules.cmake
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_module_graph.cmake)
+set_tests_properties(module_graph PROPERTIES LABELS integration)
+
+# brigade_cli_test(NAME EXIT code MATCH regex [REQUIRES data-file] ARGS ...)
+# Runs the program; passes when the exit code and the combined output match.
+function(brigade_cli_test name)
+  cmake_parse_arguments(ARG "" "EXIT;MATCH;REQUIRES" "ARGS" ${ARGN})
+  if(ARG_REQUIRES AND NOT EXISTS "${BRIGADE_SHARED_DATA}/${ARG_REQUIRES}")
+    add_test(NAME cli_${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${BRIGADE_SHARED_DATA}/${ARG_REQUIRES} is absent")
+    set_tests_properties(cli_${name} PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "skipped:")
+    return()
+  endif()
+  # The arguments travel as one string joined by '|' (a ';' list would be split by add_test).
+  string(REPLACE ";" "|" args "${ARG_ARGS}")
+  add_test(NAME cli_${name}
+           COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:brigade>" "-DARGS=${args}" -DEXPECT_EXIT=${ARG_EXIT}
+                   "-DEXPECT_MATCH=${ARG_MATCH}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(cli_${name} PROPERTIES LABELS integration)
+endfunction()
+
+set(D ${BRIGADE_SHARED_DATA})
+set(K ${D}/eval/kitti00)
+brigade_cli_test(version EXIT 0 MATCH "brigade [0-9]+\\.[0-9]+" ARGS --version)
+brigade_cli_test(help EXIT 0 MATCH "eval.*map" ARGS --help)
+brigade_cli_test(no_subcommand EXIT 106 MATCH "subcommand" ARGS)
+# evo's figures for KITTI 00 / ORB-SLAM2 (data README), to 1e-3 relative or better.
+brigade_cli_test(eval_ape_kitti00 EXIT 0 REQUIRES eval/kitti00/KITTI_00_ORB.txt
+                 MATCH "\"rmse\": 1\\.3034"
+                 ARGS eval ape --ref ${K}/KITTI_00_gt.txt --est ${K}/KITTI_00_ORB.txt --format kitti --align se3 --json)
+brigade_cli_test(eval_rpe_kitti00 EXIT 0 REQUIRES eval/kitti00/KITTI_00_ORB.txt
+                 MATCH "\"rmse\": 0\\.22626"
+                 ARGS eval rpe --ref ${K}/KITTI_00_gt.txt --est ${K}/KITTI_00_ORB.txt --format kitti --delta 10 --json)
+brigade_cli_test(eval_length_mismatch EXIT 1 REQUIRES eval/kitti00/KITTI_00_ORB.txt
+                 MATCH "brigade: error: .*KITTI_00_gt.txt: line 1: 12 values, a TUM line has 8"
+                 ARGS eval ape --ref ${K}/KITTI_00_gt.txt --est ${K}/KITTI_00_ORB.txt --format tum)
+brigade_cli_test(eval_missing_file EXIT 105 MATCH "does not exist"
+                 ARGS eval ape --ref /nonexistent.txt --est /nonexistent.txt)
+brigade_cli_test(map_info_arena EXIT 0 REQUIRES maps/mbzirc_challenge3.bt
+                 MATCH "\"occupied_cells\": 148633"
+                 ARGS map info --map ${D}/maps/mbzirc_challenge3.bt --json)
+brigade_cli_test(map_info_not_a_map EXIT 1 REQUIRES eval/kitti00/KITTI_00_gt.txt
+                 MATCH "KITTI_00_gt.txt: not an OctoMap binary tree"
+                 ARGS map info --map ${K}/KITTI_00_gt.txt)

@@ -1,0 +1,18 @@
+# DESIGN.md section 2: the modules a module may link directly. Nothing in the autonomy modules
+# (odometry .. station) may link sim.
+set(ALLOWED_core "")
+set(ALLOWED_msgs core)
+set(ALLOWED_io core msgs)
+set(ALLOWED_map core io)
+set(ALLOWED_comm core msgs)
+set(ALLOWED_odometry core msgs map)
+set(ALLOWED_localization core msgs map)
+set(ALLOWED_planning core msgs map)
+set(ALLOWED_control core msgs)
+set(ALLOWED_perception core msgs map)
+set(ALLOWED_bt core)
+set(ALLOWED_tasks core msgs io map comm odometry localization planning control perception bt)
+set(ALLOWED_robot core msgs io map comm odometry localization planning control perception bt tasks)
+set(ALLOWED_station core msgs comm bt)
+set(ALLOWED_sim core msgs map io comm)
+set(ALLOWED_report core io msgs)
