@@ -17,6 +17,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(BRIGADE_FUZZ_AUTO ON)
 endif()
 option(BRIGADE_BUILD_FUZZERS "Build libFuzzer targets (clang only)" ${BRIGADE_FUZZ_AUTO})
+if(BRIGADE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRIGADE_BUILD_FUZZERS needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Instrument every library, not just the fuzz targets, so coverage guides the fuzzer into them.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where the read-only reference data lives; tests that need it skip when it is absent.
 set(BRIGADE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Reference data folder")

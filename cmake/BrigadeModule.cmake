@@ -1,7 +1,7 @@
 # One CMake target per module, and a record of the build graph that tests/check_module_graph.cmake
 # checks against the dependency direction of DESIGN.md section 2.
 
-set(BRIGADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+set(BRIGADE_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 # The modules in the order of DESIGN.md section 2: a module may link only modules listed before it
 # (and not every earlier one: the allowed set per module is in tests/module_rules.cmake).
@@ -71,12 +71,12 @@ function(brigade_fuzzer name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -g)
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer -g)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   if(BRIGADE_BUILD_TESTS)
     set(corpus ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
     file(MAKE_DIRECTORY ${corpus})
-    add_test(NAME ${name} COMMAND ${name} -max_total_time=${ARG_SECONDS} -rss_limit_mb=4096 ${corpus})
+    add_test(NAME ${name} COMMAND ${name} -max_total_time=${ARG_SECONDS} -rss_limit_mb=4096 -timeout=10 ${corpus})
     set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${ARG_SECONDS}0)
   endif()
 endfunction()

@@ -86,14 +86,10 @@ TEST_P(RealMaps, CountsAndBoundsMatchTheDataReadme) {
 INSTANTIATE_TEST_SUITE_P(
     SharedData, RealMaps,
     ::testing::Values(MapFacts{"maps/mbzirc_challenge3.bt", 0.2, 137342, 148633, {-31.8, -21.6, -0.2}, {36.4, 26.6, 20.0}},
-                      MapFacts{"maps/amcl3d_indoor.bt", 0.05, 179551, 180503, {-17.35, -9.5, -1.4}, {8.75, 9.7, 6.25}}));
-
-TEST(OctomapIo, ReadsTheCatecMap) {
-  BRIGADE_REQUIRE_DATA("maps/catec_indoor.bt");
-  const auto m = readOctomap(sharedData("maps/catec_indoor.bt"));
-  EXPECT_GT(m.occupied.size(), 10000u);
-  EXPECT_GT(m.resolution, 0.0);
-}
+                      MapFacts{"maps/amcl3d_indoor.bt", 0.05, 179551, 180503, {-17.35, -9.5, -1.4}, {8.75, 9.7, 6.25}},
+                      // The data README gives no figures for this map; these are what liboctomap
+                      // 1.9.7 iterates, measured here.
+                      MapFacts{"maps/catec_indoor.bt", 0.05, 185382, 186551, {-15.2, -13.35, -1.2}, {9.55, 10.45, 4.75}}));
 
 }  // namespace
 }  // namespace brigade::io

@@ -23,12 +23,9 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
 
 #include "brigade/core/error.hpp"
-
-namespace YAML {
-class Node;
-}
 
 namespace brigade {
 
