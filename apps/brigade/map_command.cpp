@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include "brigade/core/clock.hpp"
+#include "brigade/core/error.hpp"
+#include "brigade/io/files.hpp"
 #include "brigade/io/octomap_io.hpp"
 #include "brigade/map/distance_field.hpp"
 #include "commands.hpp"
@@ -69,6 +71,39 @@ void addMapCommand(CLI::App& app, Action& action) {
             lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z(), g.size.x(), g.size.y(), g.size.z(), g.cellCount(),
             grid.count(map::CellState::Unknown), edt_ms, max_clearance);
       }
+      return 0;
+    };
+  });
+
+  // A horizontal slice as a Nav2 map_server map: a PGM (occupied 0, free 254, unknown 205, top
+  // row = largest y) and the YAML beside it.
+  auto* slice = map->add_subcommand("slice", "Save a horizontal slice as a Nav2 map (PGM + YAML)");
+  auto opts = std::make_shared<std::tuple<std::string, double, double, std::string>>("", 0.0, 0.4, "");
+  slice->add_option("--map", std::get<0>(*opts), "OctoMap binary tree (.bt)")->required()->check(CLI::ExistingFile);
+  slice->add_option("--z-min", std::get<1>(*opts), "lowest cell centre height in the slice [m]")->capture_default_str();
+  slice->add_option("--z-max", std::get<2>(*opts), "highest cell centre height in the slice [m]")->capture_default_str();
+  slice->add_option("--out", std::get<3>(*opts), "output PGM path (the YAML gets the same name)")->required();
+  slice->callback([opts, &action] {
+    action = [opts] {
+      const auto& [in, z_min, z_max, out] = *opts;
+      if (io::extensionOf(out) != "pgm") throw Error("--out " + out + ": the slice is written as a .pgm");
+      const auto grid = map::voxelGridFromOctomap(io::readOctomap(in));
+      const auto flat = map::sliceBetween(grid, z_min, z_max);
+      const auto& g = flat.geometry();
+      std::string pgm = fmt::format("P5\n# brigade map slice of {} z [{}, {}]\n{} {}\n255\n", in, z_min, z_max, g.size.x(), g.size.y());
+      for (int y = g.size.y() - 1; y >= 0; --y) {
+        for (int x = 0; x < g.size.x(); ++x) {
+          const auto s = flat.at({x, y, 0});
+          pgm += static_cast<char>(s == map::CellState::Occupied ? 0 : s == map::CellState::Free ? 254 : 205);
+        }
+      }
+      const std::filesystem::path pgm_path(out);
+      const std::string yaml = fmt::format(
+          "image: {}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
+          pgm_path.filename().string(), g.resolution, g.origin.x(), g.origin.y());
+      io::writeFileAtomically(pgm_path, pgm);
+      io::writeFileAtomically(std::filesystem::path(pgm_path).replace_extension(".yaml"), yaml);
+      std::cout << fmt::format("wrote {} ({} x {} cells) and its .yaml\n", out, g.size.x(), g.size.y());
       return 0;
     };
   });
