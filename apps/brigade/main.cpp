@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   brigade::app::Action action;
   brigade::app::addEvalCommand(app, action);
   brigade::app::addMapCommand(app, action);
+  brigade::app::addSimCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -97,7 +97,7 @@ walls:
     to: [-5.2, 7.0]
     top: 3.1
     openings:
-      - {name: door, at: 3.5, width: 1.2, bottom: 0.0, top: 2.2}
+      - {name: door, at: 3.4, width: 1.4, bottom: 0.0, top: 2.2}
   - name: tower_inner_g
     from: [5.2, 10.5]
     to: [5.2, 4.0]

@@ -50,6 +50,13 @@ struct PanTiltCommand {
   double tilt = 0;  ///< rad or rad/s, positive down
 };
 
+/// The autopilot's own manoeuvres (DJI SDK take-off and landing).
+struct FlightModeCommand {
+  Header header;
+  enum class Action : std::uint8_t { TakeOff, Land };
+  Action action = Action::TakeOff;
+};
+
 struct PumpCommand {
   Header header;
   bool on = false;

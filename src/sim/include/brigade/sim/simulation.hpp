@@ -1,0 +1,92 @@
+#pragma once
+// The simulator at run time: vehicles, sensors and faults of every robot of a scenario, driven
+// by the deterministic event queue of an InProcessNetwork in simulated time. Sensors publish on
+// each robot's own host; commands are read from it; ground truth goes to /sim/... topics that only
+// sim, scoring and evaluation read.
+//
+// Topics of robot R: R/lidar/points (PointCloud), R/imu (Imu), R/altitude (Altitude, UAVs),
+// R/gps/fix (GpsFix, UAVs); commands R/cmd_vel (VelocityCommand), R/flight_mode
+// (FlightModeCommand); truth /sim/R/ground_truth (Odometry, at the physics rate).
+
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brigade/comm/bus.hpp"
+#include "brigade/comm/in_process_network.hpp"
+#include "brigade/sim/scenario.hpp"
+
+namespace brigade::sim {
+
+/// FNV-1a (word-wise) over the bytes of every sensor message, in publish order: two runs are identical when
+/// their digests are.
+class Digest {
+ public:
+  void add(const void* data, std::size_t size);
+  template <class T>
+  void add(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    add(&v, sizeof v);
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ull;
+};
+
+struct Collision {
+  std::string robot;
+  double time_s = 0;
+  std::string with;  ///< a surface name or another robot
+};
+
+struct SimStatistics {
+  std::uint64_t lidar_scans = 0;
+  std::uint64_t lidar_points = 0;
+  std::uint64_t lidar_rays = 0;
+  std::uint64_t imu_messages = 0;
+  std::uint64_t altimeter_messages = 0;
+  std::uint64_t gps_fixes = 0;
+  std::uint64_t gps_no_fix = 0;
+  std::vector<Collision> collisions;
+  Digest digest;
+};
+
+class Simulation {
+ public:
+  Simulation(Scenario scenario, comm::InProcessNetwork& network);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Schedules physics and sensors from now on; call once before running the network.
+  void start();
+  const SimStatistics& statistics() const { return stats_; }
+  const Scenario& scenario() const { return scenario_; }
+
+  struct Truth {
+    Pose3 pose = Pose3::Identity();
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    bool airborne = false;
+    bool crashed = false;
+  };
+  Truth truth(std::size_t robot) const;
+  std::size_t robotCount() const;
+
+ private:
+  struct Robot;
+  void physicsStep(double dt);
+  void scheduleEvery(Duration period, Duration phase, std::function<void()> fn);
+  void scanLidar(Robot& r, Time now);
+
+  Scenario scenario_;
+  comm::InProcessNetwork* network_;
+  std::unique_ptr<RayCaster> caster_;
+  std::vector<std::unique_ptr<Robot>> robots_;
+  RandomStream random_;
+  SimStatistics stats_;
+  std::uint64_t physics_steps_ = 0;
+};
+
+}  // namespace brigade::sim
