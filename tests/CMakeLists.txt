@@ -47,3 +47,15 @@ brigade_cli_test(map_info_arena EXIT 0 REQUIRES maps/mbzirc_challenge3.bt
 brigade_cli_test(map_info_not_a_map EXIT 1 REQUIRES eval/kitti00/KITTI_00_gt.txt
                  MATCH "KITTI_00_gt.txt: not an OctoMap binary tree"
                  ARGS map info --map ${K}/KITTI_00_gt.txt)
+
+set(S ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3)
+brigade_cli_test(sim_default_short EXIT 0 MATCH "\"collisions\": \\[\\]"
+                 ARGS sim --scenario ${S}/default.yaml --seconds 5 --json)
+brigade_cli_test(sim_missing_scenario EXIT 105 MATCH "does not exist" ARGS sim --scenario /nonexistent.yaml)
+brigade_cli_test(sim_bad_scenario EXIT 1 MATCH "arena.yaml: line 9: key 'bounds_min': unknown key"
+                 ARGS sim --scenario ${S}/arena.yaml --seconds 1)
+
+# The simulator's speed figure (issue: realtime_factor >= 10 with the full team): a benchmark, not
+# a timed test, so it only prints.
+add_test(NAME bench_sim_default COMMAND brigade sim --scenario ${S}/default.yaml --seconds 120 --json)
+set_tests_properties(bench_sim_default PROPERTIES LABELS bench)

@@ -6,7 +6,7 @@ brigade_module(sim
   PUBLIC_DEPS brigade::core brigade::msgs brigade::io brigade::map brigade::comm
   PRIVATE_DEPS embree TBB::tbb)
 
-brigade_test(sim_test SOURCES test/arena_test.cpp test/ray_caster_test.cpp test/lidar_test.cpp DEPS brigade::sim)
+brigade_test(sim_test SOURCES test/arena_test.cpp test/ray_caster_test.cpp test/lidar_test.cpp test/simulation_test.cpp DEPS brigade::sim)
 if(TARGET sim_test)
   target_compile_definitions(sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(sim_test PRIVATE TBB::tbb)
