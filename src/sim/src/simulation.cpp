@@ -181,19 +181,17 @@ void Simulation::physicsStep(double dt) {
     const double decay = std::exp(-dt / wind.gust_time_constant_s);
     const double kick = wind.gust_stddev * std::sqrt(1 - decay * decay);
     for (int k = 0; k < 3; ++k) r.gust[k] = decay * r.gust[k] + kick * rng.normal() * (k == 2 ? 0.3 : 1.0);
-    const Eigen::Vector3f probe = (r.position() + Eigen::Vector3d(0, 0, 0.05)).cast<float>();
-    const auto down = caster_->cast(Ray{probe, {0, 0, -1}, 0.0f, 100.0f});
-    const double below = down.hit() ? probe.z() - down.t : scenario_.world.ground_z;
     if (r.uav) {
-      r.uav->step(dt, r.gust, below);
+      const Eigen::Vector3f probe = (r.position() + Eigen::Vector3d(0, 0, 0.05)).cast<float>();
+      const auto down = caster_->cast(Ray{probe, {0, 0, -1}, 0.0f, 100.0f});
+      r.uav->step(dt, r.gust, down.hit() ? probe.z() - down.t : scenario_.world.ground_z);
     } else {
-      // The UGV follows the floor: probe from knee height at the new position.
-      const Eigen::Vector3d before = r.ugv->position();
-      r.ugv->step(dt, before.z());
-      const Eigen::Vector3f knee = (r.ugv->position() + Eigen::Vector3d(0, 0, r.ugv->params().max_step_m + 0.05)).cast<float>();
-      const auto floor = caster_->cast(Ray{knee, {0, 0, -1}, 0.0f, 100.0f});
-      const double floor_z = floor.hit() ? knee.z() - floor.t : scenario_.world.ground_z;
-      r.ugv->step(0.0, floor_z);
+      // The UGV follows the floor: probe down from above its step height at the new position.
+      const double knee = r.ugv->position().z() + r.ugv->params().max_step_m + 0.05;
+      r.ugv->step(dt, [&](double x, double y) {
+        const auto floor = caster_->cast(Ray{Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(knee)), {0, 0, -1}, 0.0f, 100.0f});
+        return floor.hit() ? knee - floor.t : scenario_.world.ground_z;
+      });
     }
     r.history.emplace_back(now, r.pose());
     while (r.history.size() > 2 && r.history.front().first < now - std::chrono::milliseconds(300)) r.history.pop_front();

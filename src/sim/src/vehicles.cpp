@@ -96,13 +96,13 @@ void UgvDynamics::command(const msgs::VelocityCommand& cmd) {
   commanded_yaw_rate_ = std::clamp(cmd.yaw_rate, -params_.max_yaw_rate, params_.max_yaw_rate);
 }
 
-void UgvDynamics::step(double dt, double floor_z) {
+void UgvDynamics::step(double dt, const std::function<double(double, double)>& floor_z_at) {
   speed_ = lagTowards(speed_, commanded_speed_, dt, params_.time_constant_s, params_.max_acceleration);
   yaw_rate_ = lagTowards(yaw_rate_, commanded_yaw_rate_, dt, params_.time_constant_s, 3.0);
   yaw_ = wrapAngle(yaw_ + yaw_rate_ * dt);
   position_.x() += speed_ * std::cos(yaw_) * dt;
   position_.y() += speed_ * std::sin(yaw_) * dt;
-  position_.z() = floor_z;
+  position_.z() = floor_z_at(position_.x(), position_.y());
 }
 
 }  // namespace brigade::sim

@@ -143,7 +143,7 @@ TEST(Vehicles, UavFollowsItsLagAndLimits) {
 TEST(Vehicles, UgvRespectsItsLimits) {
   UgvDynamics ugv(UgvDynamicsParams{}, {0, 0, 0}, 0);
   ugv.command({{Time{}, "base_link"}, {3, 0, 0}, 5});
-  for (int i = 0; i < 500; ++i) ugv.step(0.01, 0.0);
+  for (int i = 0; i < 500; ++i) ugv.step(0.01, [](double, double) { return 0.0; });
   EXPECT_NEAR(ugv.speed(), 0.7, 1e-6);
   EXPECT_NEAR(ugv.yawRate(), 1.0, 1e-6);
 }

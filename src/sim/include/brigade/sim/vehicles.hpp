@@ -3,6 +3,8 @@
 // and acceleration limits, tilt to accelerate, and are pushed by wind gusts their velocity loop
 // does not fully reject. The UGV is a skid-steer base that follows the floor under it.
 
+#include <functional>
+
 #include <Eigen/Core>
 
 #include "brigade/core/angles.hpp"
@@ -90,8 +92,8 @@ class UgvDynamics {
   UgvDynamics(UgvDynamicsParams params, const Eigen::Vector3d& position, double yaw);
   /// linear.x is the forward speed, yaw_rate the turn rate; the rest is ignored.
   void command(const msgs::VelocityCommand& cmd);
-  /// `floor_z` is the height of the floor under the new position.
-  void step(double dt, double floor_z);
+  /// Advances by dt seconds; `floor_z_at(x, y)` gives the height of the floor it stands on there.
+  void step(double dt, const std::function<double(double, double)>& floor_z_at);
   Pose3 pose() const { return makePose(position_.x(), position_.y(), position_.z(), 0, 0, yaw_); }
   const Eigen::Vector3d& position() const { return position_; }
   double speed() const { return speed_; }
