@@ -89,7 +89,10 @@ INSTANTIATE_TEST_SUITE_P(
                       MapFacts{"maps/amcl3d_indoor.bt", 0.05, 179551, 180503, {-17.35, -9.5, -1.4}, {8.75, 9.7, 6.25}},
                       // The data README gives no figures for this map; these are what liboctomap
                       // 1.9.7 iterates, measured here.
-                      MapFacts{"maps/catec_indoor.bt", 0.05, 185382, 186551, {-15.2, -13.35, -1.2}, {9.55, 10.45, 4.75}}));
+                      MapFacts{"maps/catec_indoor.bt", 0.05, 185382, 186551, {-15.2, -13.35, -1.2}, {9.55, 10.45, 4.75}}),
+    [](const ::testing::TestParamInfo<MapFacts>& info) {
+      return std::filesystem::path(info.param.file).stem().string();
+    });
 
 }  // namespace
 }  // namespace brigade::io

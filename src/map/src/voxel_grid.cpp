@@ -71,7 +71,6 @@ OccupancyGrid2D sliceBetween(const VoxelGrid& grid, double z_min, double z_max) 
   GridGeometry flat = g;
   flat.size.z() = 1;
   flat.origin.z() = z_min;
-  flat.resolution = g.resolution;
   OccupancyGrid2D out(flat);
   const int k0 = std::max(0, static_cast<int>(std::ceil((z_min - g.origin.z()) / g.resolution - 0.5)));
   const int k1 = std::min(g.size.z() - 1, static_cast<int>(std::floor((z_max - g.origin.z()) / g.resolution - 0.5)));
