@@ -18,6 +18,17 @@ std::string typeName(std::type_index type) {
   return out;
 }
 
+void scheduleEvery(Transport& transport, const HostId& host, Time first, Duration period, std::function<void()> fn) {
+  // Each event owns the tick and hands it on to the next one; the tick itself holds only a weak
+  // reference, so nothing leaks when the queue is dropped.
+  auto tick = std::make_shared<std::function<void(Time)>>();
+  *tick = [&transport, host, period, fn = std::move(fn), weak = std::weak_ptr<std::function<void(Time)>>(tick)](Time at) {
+    fn();
+    if (auto self = weak.lock()) transport.schedule(host, at + period, [self, next = at + period] { (*self)(next); });
+  };
+  transport.schedule(host, first, [tick, first] { (*tick)(first); });
+}
+
 bool LinkModel::inOutage(Time t) const {
   for (const auto& [start, end] : outages) {
     if (t >= start && t < end) return true;

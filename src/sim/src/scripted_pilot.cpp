@@ -38,15 +38,10 @@ ScriptedPilots::ScriptedPilots(Simulation& sim, comm::InProcessNetwork& network)
 ScriptedPilots::~ScriptedPilots() = default;
 
 void ScriptedPilots::start() {
+  const Duration period = secondsToDuration(kControlPeriod);
   for (auto& p : pilots_) {
     Pilot* raw = p.get();
-    auto tick = std::make_shared<std::function<void()>>();
-    std::weak_ptr<std::function<void()>> weak = tick;
-    *tick = [this, raw, weak] {
-      control(*raw);
-      if (auto self = weak.lock()) network_->schedule(raw->name, network_->now() + secondsToDuration(kControlPeriod), [self] { (*self)(); });
-    };
-    network_->schedule(p->name, network_->now() + secondsToDuration(kControlPeriod), [tick] { (*tick)(); });
+    comm::scheduleEvery(*network_, p->name, network_->now() + period, period, [this, raw] { control(*raw); });
   }
 }
 

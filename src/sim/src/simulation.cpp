@@ -114,14 +114,7 @@ Simulation::Truth Simulation::truth(std::size_t i) const {
 }
 
 void Simulation::scheduleEvery(Duration period, Duration phase, std::function<void()> fn) {
-  auto tick = std::make_shared<std::function<void(Time)>>();
-  *tick = [this, period, fn = std::move(fn), tick_weak = std::weak_ptr<std::function<void(Time)>>(tick)](Time at) {
-    fn();
-    if (auto self = tick_weak.lock()) network_->schedule("sim", at + period, [self, at, period] { (*self)(at + period); });
-  };
-  // The first event holds the only owning reference; each event hands it on to the next.
-  const Time first = network_->now() + phase;
-  network_->schedule("sim", first, [tick, first] { (*tick)(first); });
+  comm::scheduleEvery(*network_, "sim", network_->now() + phase, period, std::move(fn));
 }
 
 void Simulation::start() {
@@ -176,12 +169,12 @@ void Simulation::physicsStep(double dt) {
   for (auto& rp : robots_) {
     Robot& r = *rp;
     if (r.crashed) continue;
-    // Ornstein-Uhlenbeck gusts, exact discretisation.
-    auto rng = r.stream.child("wind").at(physics_steps_);
-    const double decay = std::exp(-dt / wind.gust_time_constant_s);
-    const double kick = wind.gust_stddev * std::sqrt(1 - decay * decay);
-    for (int k = 0; k < 3; ++k) r.gust[k] = decay * r.gust[k] + kick * rng.normal() * (k == 2 ? 0.3 : 1.0);
     if (r.uav) {
+      // Ornstein-Uhlenbeck gusts, exact discretisation (the UGV does not feel them).
+      auto rng = r.stream.child("wind").at(physics_steps_);
+      const double decay = std::exp(-dt / wind.gust_time_constant_s);
+      const double kick = wind.gust_stddev * std::sqrt(1 - decay * decay);
+      for (int k = 0; k < 3; ++k) r.gust[k] = decay * r.gust[k] + kick * rng.normal() * (k == 2 ? 0.3 : 1.0);
       const Eigen::Vector3f probe = (r.position() + Eigen::Vector3d(0, 0, 0.05)).cast<float>();
       const auto down = caster_->cast(Ray{probe, {0, 0, -1}, 0.0f, 100.0f});
       r.uav->step(dt, r.gust, down.hit() ? probe.z() - down.t : scenario_.world.ground_z);

@@ -43,6 +43,10 @@ class Transport {
   virtual void schedule(const HostId& host, Time at, std::function<void()> fn) = 0;
 };
 
+/// Runs `fn` on `host` at `first`, then every `period` after it (first + k * period, so the
+/// times do not drift), for as long as the transport runs.
+void scheduleEvery(Transport& transport, const HostId& host, Time first, Duration period, std::function<void()> fn);
+
 /// A readable name of a C++ type for error messages ("brigade::msgs::Imu").
 std::string typeName(std::type_index type);
 
