@@ -25,8 +25,7 @@ void addSimCommand(CLI::App& app, Action& action) {
   sim->add_flag("--json", o->json, "print the result as JSON");
   sim->callback([o, &action] {
     action = [o] {
-      auto scenario = sim::loadScenario(o->scenario);
-      if (o->seed) scenario.spec.seed = *o->seed;
+      auto scenario = sim::loadScenario(o->scenario, o->seed);
       const double seconds = o->seconds.value_or(scenario.spec.duration_s);
       comm::InProcessNetwork network(scenario.spec.seed);
       sim::Simulation simulation(std::move(scenario), network);
@@ -37,6 +36,23 @@ void addSimCommand(CLI::App& app, Action& action) {
       network.runUntil(Time::fromSeconds(seconds));
       const double wall_s = wall.seconds();
       const auto& s = simulation.statistics();
+      nlohmann::json fires = nlohmann::json::array();
+      const auto score = simulation.score();
+      int visible = 0;
+      for (std::size_t i = 0; i < simulation.fires().size(); ++i) {
+        const auto& f = simulation.fires()[i];
+        const auto outcome = simulation.fireOutcomes()[i];
+        visible += s.fire_seen[i];
+        fires.push_back({{"name", f.name},
+                         {"kind", sim::fireKindName(f.kind)},
+                         {"floor", f.floor},
+                         {"position", {f.position.x(), f.position.y(), f.position.z()}},
+                         {"seen", static_cast<bool>(s.fire_seen[i])},
+                         {"water_on_target_l", outcome.water_on_target_l},
+                         {"covered_fraction", outcome.covered_fraction},
+                         {"points", score.fires[i].points},
+                         {"weight", score.fires[i].weight}});
+      }
       nlohmann::json collisions = nlohmann::json::array();
       for (const auto& c : s.collisions) collisions.push_back({{"robot", c.robot}, {"time_s", c.time_s}, {"with", c.with}});
       const nlohmann::json j = {
@@ -53,6 +69,17 @@ void addSimCommand(CLI::App& app, Action& action) {
           {"altimeter_messages", s.altimeter_messages},
           {"gps_fixes", s.gps_fixes},
           {"gps_no_fix", s.gps_no_fix},
+          {"thermal_frames", s.thermal_frames},
+          {"planar_scans", s.planar_scans},
+          {"fires_visible", visible},
+          {"fires", fires},
+          {"water_emitted_l", s.water_emitted_ml / 1000.0},
+          {"water_on_target_l", s.water_on_target_ml / 1000.0},
+          {"blankets_released", s.blankets_released},
+          {"score", score.total},
+          {"nominal_max", score.nominal_max},
+          {"max_achievable", simulation.maxAchievable()},
+          {"manual_mode", score.manual_mode},
           {"collisions", collisions},
           {"digest", fmt::format("{:016x}", s.digest.value())},
       };
@@ -63,6 +90,10 @@ void addSimCommand(CLI::App& app, Action& action) {
                                  simulation.robotCount(), seconds, wall_s, seconds / wall_s);
         std::cout << fmt::format("  lidar: {} scans, {:.0f} points per scan, {:.1f} M rays/s\n", s.lidar_scans,
                                  j["lidar_points_per_scan"].get<double>(), j["lidar_rays_per_second"].get<double>() / 1e6);
+        std::cout << fmt::format("  thermal: {} frames; fires seen by a camera: {} of {}\n", s.thermal_frames, visible,
+                                 simulation.fires().size());
+        std::cout << fmt::format("  score {:.1f} of {:.0f} (at most {:.0f} without a reset){}\n", score.total, score.nominal_max,
+                                 simulation.maxAchievable(), score.manual_mode ? ", manual mode" : "");
         std::cout << fmt::format("  gps: {} fixes, {} without fix; collisions: {}\n  digest {}\n", s.gps_fixes, s.gps_no_fix,
                                  s.collisions.size(), j["digest"].get<std::string>());
       }

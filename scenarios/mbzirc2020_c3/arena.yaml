@@ -104,3 +104,45 @@ walls:
     top: 5.0
     openings:
       - {name: door, at: 2.0, width: 1.2, bottom: 0.0, top: 2.2}
+
+ambient_celsius: 35.0
+sky_celsius: -10.0
+
+# Where the rules allow fires (a scenario draws one facade and one indoor fire per floor and two
+# outdoor fires from these). Wall fires: the centre of the plate on the wall face, the normal out
+# of the wall; plates stay clear of windows. Outdoor fires: discs on open ground.
+fire_sites:
+  # Facade, ground floor (plates at 2.5 m; the annex's west face too)
+  - {kind: facade, floor: 0, position: [2.0, 0.6, 2.5], normal: [0, -1, 0], flame: true}
+  - {kind: facade, floor: 0, position: [10.6, 8.0, 2.5], normal: [1, 0, 0], flame: true}
+  - {kind: facade, floor: 0, position: [4.0, 10.6, 2.5], normal: [0, 1, 0], flame: true}
+  - {kind: facade, floor: 0, position: [-10.4, 8.0, 2.0], normal: [-1, 0, 0], flame: true}
+  # Facade, first floor
+  - {kind: facade, floor: 1, position: [8.0, 0.6, 7.5], normal: [0, -1, 0], flame: true}
+  - {kind: facade, floor: 1, position: [10.6, 7.0, 7.5], normal: [1, 0, 0], flame: true}
+  - {kind: facade, floor: 1, position: [1.0, 10.6, 7.5], normal: [0, 1, 0], flame: true}
+  - {kind: facade, floor: 1, position: [-0.2, 3.0, 7.5], normal: [-1, 0, 0], flame: true}
+  # Facade, second floor
+  - {kind: facade, floor: 2, position: [8.0, 0.6, 12.5], normal: [0, -1, 0], flame: true}
+  - {kind: facade, floor: 2, position: [10.6, 3.0, 12.5], normal: [1, 0, 0], flame: true}
+  - {kind: facade, floor: 2, position: [4.0, 10.6, 12.5], normal: [0, 1, 0], flame: true}
+  - {kind: facade, floor: 2, position: [-0.2, 3.0, 12.5], normal: [-1, 0, 0], flame: true}
+  # Indoor, ground floor (reachable by the UGV through the entrance)
+  - {kind: indoor, floor: 0, position: [-3.0, 10.4, 1.0], normal: [0, -1, 0]}
+  - {kind: indoor, floor: 0, position: [-10.2, 3.0, 1.0], normal: [1, 0, 0]}
+  - {kind: indoor, floor: 0, position: [10.4, 3.0, 1.0], normal: [-1, 0, 0]}
+  # Indoor, first floor (slab top at 5.2 m)
+  - {kind: indoor, floor: 1, position: [10.4, 8.0, 6.2], normal: [-1, 0, 0]}
+  - {kind: indoor, floor: 1, position: [8.0, 10.4, 6.2], normal: [0, -1, 0]}
+  - {kind: indoor, floor: 1, position: [0.0, 2.0, 6.2], normal: [1, 0, 0]}
+  # Indoor, second floor (slab top at 10 m)
+  - {kind: indoor, floor: 2, position: [2.0, 10.4, 11.0], normal: [0, -1, 0]}
+  - {kind: indoor, floor: 2, position: [10.4, 2.0, 11.0], normal: [-1, 0, 0]}
+  - {kind: indoor, floor: 2, position: [9.0, 0.8, 11.0], normal: [0, 1, 0]}
+  # Outdoor, on the ground
+  - {kind: outdoor, floor: 0, position: [-15.0, -5.0, 0.0], normal: [0, 0, 1]}
+  - {kind: outdoor, floor: 0, position: [18.0, 5.0, 0.0], normal: [0, 0, 1]}
+  - {kind: outdoor, floor: 0, position: [6.0, -8.0, 0.0], normal: [0, 0, 1]}
+  - {kind: outdoor, floor: 0, position: [-18.0, 10.0, 0.0], normal: [0, 0, 1]}
+  - {kind: outdoor, floor: 0, position: [2.0, 20.0, 0.0], normal: [0, 0, 1]}
+  - {kind: outdoor, floor: 0, position: [20.0, -10.0, 0.0], normal: [0, 0, 1]}

@@ -1,6 +1,6 @@
 # The default Challenge 3 trial: the full team of the reference system (an M600, two M210 and
-# the SIAR UGV) in the arena, 15 minutes. Fires are not placed yet (a later step of the
-# simulator issue).
+# the SIAR UGV) in the arena, 15 minutes, fires drawn from the seed among the arena's fire sites,
+# and clutter the prior map does not have (a parked vehicle and boxes).
 name: mbzirc2020_c3_default
 arena: arena.yaml
 seed: 1
@@ -11,6 +11,24 @@ wind:
   mean: [2.0, 1.0, 0.0]
   gust_stddev: 1.5
   gust_time_constant_s: 3.0
+variant: challenge3
+fire_placement: drawn
+fire_targets:
+  water_opening_m: 0.3
+  outdoor_disc_m: 1.0
+  blanket_m: 1.5
+# A narrow take-off zone shared by the UAVs (each lands back on its own start).
+takeoff_zone:
+  min: [-5.0, -13.0, 0.0]
+  max: [3.0, -11.0, 0.0]
+clutter:
+  - {name: parked_vehicle, min: [12.0, -12.0, 0.0], max: [16.5, -10.2, 1.5], material: steel, in_prior_map: false}
+random_clutter:
+  count: 5
+  # East of the tower, off the UGV's way to the entrance.
+  region_min: [12.0, -8.0, 0.0]
+  region_max: [26.0, 18.0, 0.0]
+  material: concrete
 robots:
   - name: m600
     profile: robots/m600.yaml

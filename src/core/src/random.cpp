@@ -104,4 +104,20 @@ RandomStream RandomStream::child(std::uint64_t index) const {
       splitKey(splitmix64(joinKey(key_) ^ splitmix64(index ^ 0x5bd1e9955bd1e995ull))));
 }
 
+NormalTable::NormalTable() {
+  auto rng = RandomStream(0x6e6f726d616c7462ull).at(0);
+  for (auto& v : values_) v = static_cast<float>(rng.normal());
+}
+
+const NormalTable& NormalTable::shared() {
+  static const NormalTable table;
+  return table;
+}
+
+NormalTable::Reader NormalTable::reader(CounterRng& rng) const {
+  const std::size_t offset = rng.below(kSize);
+  const std::size_t stride = 2 * rng.below(kSize / 2) + 1;
+  return Reader(values_.data(), offset, stride);
+}
+
 }  // namespace brigade

@@ -36,6 +36,8 @@ World buildWorld(const ArenaSpec& spec, const std::filesystem::path& source) {
   w.bounds_min = spec.bounds_min;
   w.bounds_max = spec.bounds_max;
   w.ground_z = spec.ground_z;
+  w.ambient_celsius = spec.ambient_celsius;
+  w.sky_celsius = spec.sky_celsius;
   // The ground: a thin slab over the whole arena floor.
   const auto ground = w.addSurface({"ground", material(spec.ground_material, "ground"), true});
   w.addSolidBox({spec.bounds_min.x(), spec.bounds_min.y(), spec.ground_z - 0.1},

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "brigade/core/log.hpp"
+#include "brigade/sim/thermal_camera.hpp"
 #include "brigade/msgs/msgs.hpp"
 
 namespace brigade::sim {
@@ -32,12 +33,23 @@ struct Simulation::Robot {
   std::optional<ImuModel> imu;
   std::optional<AltimeterModel> altimeter;
   std::optional<GpsModel> gps;
+  std::vector<ThermalCamera> cameras;
+  std::vector<std::uint64_t> camera_counts;
+  std::optional<PlanarLidarModel> lidar2d;
+  std::uint64_t lidar2d_count = 0;
+  std::optional<PanTiltUnit> pan_tilt;
+  std::optional<WaterJet> jet;
+  bool pump_on = false;
+  double water_ml = 0;
+  std::vector<Blanket> blankets;  ///< carried; the front one hangs on the magnets
+  bool rolling_magnets = true, dropping_magnets = true;
   RandomStream stream{0};
   Eigen::Vector3d gust = Eigen::Vector3d::Zero();
   bool crashed = false;
   std::uint64_t lidar_count = 0, imu_count = 0, alt_count = 0, gps_count = 0;
   std::deque<std::pair<Time, Pose3>> history;  ///< body poses of the last physics steps
-  comm::Subscription cmd_sub, mode_sub;
+  comm::Subscription cmd_sub, mode_sub, pump_sub, pan_tilt_sub, magnet_sub;
+  bool uavKind() const { return uav.has_value(); }
 
   Pose3 pose() const { return uav ? uav->pose() : ugv->pose(); }
   Eigen::Vector3d position() const { return uav ? uav->position() : ugv->position(); }
@@ -66,6 +78,19 @@ struct Simulation::Robot {
   }
 };
 
+struct Simulation::FireState {
+  double water_ml = 0;
+  Attacker by = Attacker::None;
+  std::vector<GroundCover> covers;
+  double phase[3] = {0, 0, 0};  ///< flame flicker
+};
+
+struct Simulation::ReleasedBlanket {
+  std::size_t robot = 0;
+  Blanket blanket;
+  bool landed = false;
+};
+
 Simulation::Simulation(Scenario scenario, comm::InProcessNetwork& network)
     : scenario_(std::move(scenario)), network_(&network), random_(RandomStream(scenario_.spec.seed).child("sim")) {
   caster_ = std::make_unique<RayCaster>(scenario_.world.mesh);
@@ -88,6 +113,16 @@ Simulation::Simulation(Scenario scenario, comm::InProcessNetwork& network)
     }
     r->lidar.emplace(prof.lidar);
     r->imu.emplace(prof.imu, r->stream.child("imu"));
+    for (std::size_t c = 0; c < prof.thermal_cameras.size(); ++c)
+      r->cameras.emplace_back(prof.thermal_cameras[c], r->stream.child("thermal").child(prof.thermal_cameras[c].name));
+    r->camera_counts.assign(r->cameras.size(), 0);
+    if (prof.lidar2d.enabled) r->lidar2d.emplace(prof.lidar2d);
+    if (prof.has_pan_tilt) r->pan_tilt.emplace(prof.pan_tilt);
+    if (prof.has_pump) r->jet.emplace(prof.pump);
+    r->water_ml = prof.has_pump ? 1000.0 * prof.water_litres : 0.0;
+    if (r->uav)
+      for (int b = 0; b < prof.blankets; ++b)
+        r->blankets.emplace_back(prof.blanket, scenario_.spec.fire_targets.blanket_m, r->stream.child("blanket").child(static_cast<std::uint64_t>(b)));
     Robot* raw = r.get();
     const std::string& name = r->spec.name;
     r->cmd_sub = r->bus->subscribe<msgs::VelocityCommand>(name + "/cmd_vel", [raw](const msgs::VelocityCommand& c) {
@@ -100,7 +135,33 @@ Simulation::Simulation(Scenario scenario, comm::InProcessNetwork& network)
       if (c.action == msgs::FlightModeCommand::Action::TakeOff) raw->uav->takeOff();
       else raw->uav->land();
     });
+    r->pump_sub = r->bus->subscribe<msgs::PumpCommand>(name + "/pump", [raw](const msgs::PumpCommand& c) {
+      raw->pump_on = c.on && raw->jet && !raw->crashed;
+    });
+    r->pan_tilt_sub = r->bus->subscribe<msgs::PanTiltCommand>(name + "/pan_tilt", [raw](const msgs::PanTiltCommand& c) {
+      if (raw->pan_tilt && !raw->crashed) raw->pan_tilt->command(c);
+    });
+    r->magnet_sub = r->bus->subscribe<msgs::MagnetCommand>(name + "/magnets", [this, raw](const msgs::MagnetCommand& c) {
+      if (raw->blankets.empty() || raw->crashed) return;
+      using Group = msgs::MagnetCommand::Group;
+      if (c.group != Group::Dropping) raw->rolling_magnets = c.energized;
+      if (c.group != Group::Rolling) raw->dropping_magnets = c.energized;
+      Blanket& b = raw->blankets.front();
+      b.setMagnets(raw->rolling_magnets, raw->dropping_magnets);
+      if (!b.attached()) {
+        released_.push_back({raw->index, std::move(b), false});
+        raw->blankets.erase(raw->blankets.begin());
+        raw->rolling_magnets = raw->dropping_magnets = true;  // re-armed for the next blanket
+        ++stats_.blankets_released;
+      }
+    });
     robots_.push_back(std::move(r));
+  }
+  fire_state_.resize(scenario_.fires.size());
+  stats_.fire_seen.assign(scenario_.fires.size(), false);
+  for (std::size_t i = 0; i < fire_state_.size(); ++i) {
+    auto rng = random_.child("flame").at(i);
+    for (double& p : fire_state_[i].phase) p = 2 * kPi * rng.uniform();
   }
 }
 
@@ -120,6 +181,12 @@ void Simulation::scheduleEvery(Duration period, Duration phase, std::function<vo
 void Simulation::start() {
   const Duration dt = secondsToDuration(1.0 / scenario_.spec.physics_rate_hz);
   scheduleEvery(dt, dt, [this, dt] { physicsStep(toSeconds(dt)); });
+  for (const auto& reset_spec : scenario_.spec.resets)
+    for (auto& rp : robots_)
+      if (rp->spec.name == reset_spec.robot) {
+        Robot* r = rp.get();
+        network_->schedule("sim", Time{} + secondsToDuration(reset_spec.time_s), [this, r] { reset(*r); });
+      }
   for (auto& rp : robots_) {
     Robot* r = rp.get();
     // Sensors of different robots fire a little apart, as unsynchronised hardware does.
@@ -127,6 +194,36 @@ void Simulation::start() {
     const auto& prof = r->spec.loaded;
     scheduleEvery(secondsToDuration(1.0 / prof.lidar.rate_hz), secondsToDuration(1.0 / prof.lidar.rate_hz) + phase,
                   [this, r] { scanLidar(*r, network_->now()); });
+    for (std::size_t c = 0; c < r->cameras.size(); ++c) {
+      const Duration period = secondsToDuration(1.0 / r->cameras[c].params().rate_hz);
+      scheduleEvery(period, period + phase + std::chrono::microseconds(3100 * c), [this, r, c] { captureThermal(*r, c, network_->now()); });
+    }
+    if (r->lidar2d) {
+      const Duration period = secondsToDuration(1.0 / r->lidar2d->params().rate_hz);
+      scheduleEvery(period, period + phase, [this, r] {
+        if (r->crashed) return;
+        const Time now = network_->now();
+        Pose3 mount = Pose3::Identity();
+        mount.translation() = r->lidar2d->params().offset;
+        // Cast from mid-sweep: a 25 ms sweep barely skews at UGV speeds.
+        const Pose3 pose = r->poseAt(now - secondsToDuration(0.5 / r->lidar2d->params().rate_hz)) * mount;
+        auto scan = r->lidar2d->scan(*caster_, pose, now - secondsToDuration(1.0 / r->lidar2d->params().rate_hz),
+                                     r->stream.child("lidar2d").child(r->lidar2d_count++), r->spec.name + "/laser");
+        ++stats_.planar_scans;
+        stats_.digest.add(scan.ranges.data(), scan.ranges.size() * sizeof(float));
+        r->bus->publish(r->spec.name + "/scan", std::move(scan));
+      });
+    }
+    if (r->pan_tilt) {
+      scheduleEvery(std::chrono::milliseconds(50), phase, [this, r] {
+        msgs::PanTiltState m{{network_->now(), r->spec.name + "/base_link"}, r->pan_tilt->pan(), r->pan_tilt->tilt()};
+        r->bus->publish(r->spec.name + "/pan_tilt/state", std::move(m));
+      });
+    }
+    scheduleEvery(std::chrono::milliseconds(500), phase, [this, r] {
+      msgs::PayloadState m{{network_->now(), r->spec.name + "/base_link"}, r->water_ml / 1000.0, r->pump_on, static_cast<int>(r->blankets.size())};
+      r->bus->publish(r->spec.name + "/payload", std::move(m));
+    });
     scheduleEvery(secondsToDuration(1.0 / prof.imu.rate_hz), phase, [this, r] {
       if (r->crashed) return;
       const Pose3 p = r->pose();
@@ -163,6 +260,136 @@ void Simulation::start() {
   }
 }
 
+void Simulation::reset(Robot& r) {
+  // A reset refills water, swaps the battery and gives back the profile's blankets.
+  const auto& prof = r.spec.loaded;
+  r.water_ml = prof.has_pump ? 1000.0 * prof.water_litres : 0.0;
+  r.pump_on = false;
+  if (r.uav) {
+    r.blankets.clear();
+    for (int b = 0; b < prof.blankets; ++b)
+      r.blankets.emplace_back(prof.blanket, scenario_.spec.fire_targets.blanket_m,
+                              r.stream.child("blanket").child(static_cast<std::uint64_t>(100 * (stats_.resets + 1) + b)));
+    r.rolling_magnets = r.dropping_magnets = true;
+  }
+  manual_mode_ = true;
+  ++stats_.resets;
+  logger("sim")->info("reset of {} at t = {:.1f} s: the run is now in manual mode", r.spec.name, network_->now().seconds());
+}
+
+Pose3 Simulation::mountPose(const Robot& r, const Pose3& body, const std::string& mount) const {
+  return mount == "pan_tilt" && r.pan_tilt ? body * r.pan_tilt->headPose() : body;
+}
+
+FireAppearance Simulation::appearance(std::size_t i, Time t) const {
+  const Fire& f = scenario_.fires.at(i);
+  const FireState& st = fire_state_.at(i);
+  FireAppearance a;
+  const double s = t.seconds();
+  if (f.flame) {
+    // Flicker: two incommensurate tones in height, one in temperature, with seeded phases.
+    a.flame_height_m = f.flame_height_m * (0.8 + 0.15 * std::sin(2 * kPi * 1.3 * s + st.phase[0]) + 0.05 * std::sin(2 * kPi * 5.1 * s + st.phase[1]));
+    a.flame_celsius = f.flame_celsius * (0.9 + 0.1 * std::sin(2 * kPi * 2.2 * s + st.phase[2]));
+  }
+  a.covers = st.covers;
+  return a;
+}
+
+void Simulation::captureThermal(Robot& r, std::size_t c, Time now) {
+  if (r.crashed) return;
+  const ThermalCamera& cam = r.cameras[c];
+  std::vector<FireAppearance> looks(scenario_.fires.size());
+  for (std::size_t i = 0; i < looks.size(); ++i) looks[i] = appearance(i, now);
+  const ThermalScene scene{&scenario_.world, caster_.get(), scenario_.fires, looks};
+  const Pose3 pose = mountPose(r, r.poseAt(now), cam.params().mount) * cam.mountPose();
+  const std::string frame = r.spec.name + "/thermal_" + cam.params().name + "_optical";
+  auto out = cam.render(scene, pose, now, r.camera_counts[c]++, frame);
+  for (std::size_t i = 0; i < out.fire_pixels.size(); ++i)
+    if (out.fire_pixels[i] >= 3) stats_.fire_seen[i] = true;
+  ++stats_.thermal_frames;
+  stats_.digest.add(out.image.celsius.data(), out.image.celsius.size() * sizeof(float));
+  r.bus->publish(r.spec.name + "/thermal/" + cam.params().name + "/image", std::move(out.image));
+}
+
+void Simulation::stepActuators(Robot& r, double dt, Time now) {
+  const Pose3 body = r.pose();
+  Eigen::Vector3d wind = scenario_.spec.wind.mean + r.gust;
+  if (r.pan_tilt) r.pan_tilt->step(dt);
+  if (r.jet) {
+    if (r.pump_on && r.water_ml > 0 && !r.crashed) {
+      const double ml = std::min(r.jet->params().flow_ml_s * dt, r.water_ml);
+      r.water_ml -= ml;
+      stats_.water_emitted_ml += ml;
+      const Pose3 nozzle = mountPose(r, body, r.jet->params().mount) * r.jet->nozzleMountPose();
+      auto rng = r.stream.child("jet").at(physics_steps_);
+      r.jet->emit(nozzle, r.velocity(), ml, rng);
+      if (r.water_ml <= 0) r.pump_on = false;
+    }
+    if (!r.jet->drops().empty()) {
+      // Under a roof or slab the jet is sheltered from the wind.
+      const Eigen::Vector3f up_from = body.translation().cast<float>() + Eigen::Vector3f(0, 0, 0.5f);
+      if (caster_->cast(Ray{up_from, {0, 0, 1}, 0.0f, 30.0f}).hit()) wind.setZero();
+      std::vector<double> ml(scenario_.fires.size(), 0.0);
+      r.jet->advance(dt, wind, *caster_, scenario_.fires, ml);
+      for (std::size_t i = 0; i < ml.size(); ++i) {
+        if (ml[i] <= 0) continue;
+        fire_state_[i].water_ml += ml[i];
+        stats_.water_on_target_ml += ml[i];
+        if (fire_state_[i].by == Attacker::None) fire_state_[i].by = r.uav ? Attacker::Uav : Attacker::Ugv;
+      }
+    }
+  }
+  if (!r.blankets.empty()) {
+    r.blankets.front().step(dt, body, r.velocity(), body.translation(), wind, [](double, double) { return 0.0; });
+  }
+  (void)now;
+}
+
+void Simulation::blanketLanded(const ReleasedBlanket& b) {
+  const GroundCover cover = b.blanket.cover();
+  for (std::size_t i = 0; i < scenario_.fires.size(); ++i) {
+    const Fire& f = scenario_.fires[i];
+    if (!f.isDisc()) continue;
+    if ((cover.centre - f.position.head<2>()).norm() > cover.half_extents.norm() + f.half_size_m) continue;
+    if (std::abs(b.blanket.position().z() - f.position.z()) > 0.3) continue;  // landed on something else
+    fire_state_[i].covers.push_back(cover);
+    if (fire_state_[i].by == Attacker::None) fire_state_[i].by = robots_[b.robot]->uav ? Attacker::Uav : Attacker::Ugv;
+  }
+  logger("sim")->info("a blanket of {} landed at ({:.2f}, {:.2f}){}", robots_[b.robot]->spec.name, cover.centre.x(), cover.centre.y(),
+                      b.blanket.fellRolled() ? ", still rolled" : "");
+}
+
+std::vector<FireOutcome> Simulation::fireOutcomes() const {
+  std::vector<FireOutcome> out;
+  for (std::size_t i = 0; i < scenario_.fires.size(); ++i) {
+    const Fire& f = scenario_.fires[i];
+    FireOutcome o;
+    o.kind = f.kind;
+    o.floor = f.floor;
+    o.water_on_target_l = fire_state_[i].water_ml / 1000.0;
+    o.covered_fraction = f.isDisc() ? coveredFraction(f, fire_state_[i].covers) : 0.0;
+    o.by = fire_state_[i].by;
+    out.push_back(o);
+  }
+  return out;
+}
+
+TrialScore Simulation::score() const {
+  const auto variant = scenario_.spec.variant == "grand_challenge" ? ScoringVariant::GrandChallenge : ScoringVariant::Challenge3;
+  return scoreTrial(fireOutcomes(), variant, manual_mode_);
+}
+
+double Simulation::maxAchievable() const {
+  std::vector<Payload> team;
+  for (const auto& r : robots_) {
+    const auto& p = r->spec.loaded;
+    team.push_back({p.kind == "uav", p.has_pump ? p.water_litres : 0.0, p.kind == "uav" ? p.blankets : 0});
+  }
+  std::vector<FireSlot> slots;
+  for (const auto& f : scenario_.fires) slots.push_back({f.kind, f.floor});
+  return sim::maxAchievable(team, slots);
+}
+
 void Simulation::physicsStep(double dt) {
   const Time now = network_->now();
   const auto& wind = scenario_.spec.wind;
@@ -186,6 +413,7 @@ void Simulation::physicsStep(double dt) {
         return floor.hit() ? knee - floor.t : scenario_.world.ground_z;
       });
     }
+    stepActuators(r, dt, now);
     r.history.emplace_back(now, r.pose());
     while (r.history.size() > 2 && r.history.front().first < now - std::chrono::milliseconds(300)) r.history.pop_front();
     // Collisions with the world: the collision sphere sits on the base.
@@ -203,6 +431,21 @@ void Simulation::physicsStep(double dt) {
     truth.pose = r.pose();
     truth.linear_velocity = r.velocity();
     r.bus->publish("/sim/" + r.spec.name + "/ground_truth", std::move(truth));
+  }
+  // Released blankets fall under the downwash of the UAV that dropped them.
+  for (auto& b : released_) {
+    if (b.landed) continue;
+    const Robot& r = *robots_[b.robot];
+    const Eigen::Vector3d air = scenario_.spec.wind.mean + r.gust;
+    b.blanket.step(dt, r.pose(), r.velocity(), r.position(), air, [&](double x, double y) {
+      const auto floor = caster_->cast(Ray{Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(b.blanket.position().z() + 0.05)),
+                                           {0, 0, -1}, 0.0f, 100.0f});
+      return floor.hit() ? b.blanket.position().z() + 0.05 - floor.t : scenario_.world.ground_z;
+    });
+    if (b.blanket.state() == Blanket::State::Landed) {
+      b.landed = true;
+      blanketLanded(b);
+    }
   }
   // Collisions between robots.
   for (std::size_t i = 0; i < robots_.size(); ++i)

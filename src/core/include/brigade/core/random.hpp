@@ -8,6 +8,7 @@
 // name) leaves every other stream unchanged.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 
@@ -69,6 +70,34 @@ class RandomStream {
  private:
   explicit RandomStream(std::array<std::uint32_t, 2> key) : key_(key) {}
   std::array<std::uint32_t, 2> key_;
+};
+
+/// Sensor noise for every element of a large batch (a LIDAR sweep, a thermal frame) at the price
+/// of an index: one process-wide table of 2^16 standard normals, read for each batch from a
+/// random offset with a random odd stride, so elements 0..65535 of a batch get distinct entries.
+/// A Box-Muller draw per element would cost more than casting the rays.
+class NormalTable {
+ public:
+  static constexpr std::size_t kSize = std::size_t{1} << 16;
+  /// The shared table (built once, from a fixed key: the randomness is in the readers).
+  static const NormalTable& shared();
+
+  class Reader {
+   public:
+    float operator[](std::size_t i) const { return table_[(offset_ + i * stride_) & (kSize - 1)]; }
+
+   private:
+    friend class NormalTable;
+    Reader(const float* table, std::size_t offset, std::size_t stride) : table_(table), offset_(offset), stride_(stride) {}
+    const float* table_;
+    std::size_t offset_, stride_;
+  };
+  /// A reader whose offset and stride come from `rng`.
+  Reader reader(CounterRng& rng) const;
+
+ private:
+  NormalTable();
+  std::array<float, kSize> values_;
 };
 
 }  // namespace brigade

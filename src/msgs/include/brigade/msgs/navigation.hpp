@@ -70,4 +70,12 @@ struct MagnetCommand {
   bool energized = true;
 };
 
+/// What is left of a robot's extinguishing payload, as its pump controller and grippers know it.
+struct PayloadState {
+  Header header;
+  double water_litres = 0;
+  bool pump_on = false;
+  int blankets_held = 0;
+};
+
 }  // namespace brigade::msgs

@@ -34,6 +34,25 @@ struct PointCloud {
   }
 };
 
+/// A planar scan (sensor_msgs/LaserScan): ranges counter-clockwise from angle_min, NaN where
+/// nothing returned.
+struct LaserScan {
+  Header header;
+  float angle_min = 0;
+  float angle_increment = 0;
+  float range_min = 0;
+  float range_max = 0;
+  float scan_time = 0;  ///< seconds per sweep
+  std::vector<float> ranges;
+};
+
+/// Joint angles of a pan & tilt unit (pan positive to the left, tilt positive down) [rad].
+struct PanTiltState {
+  Header header;
+  double pan = 0;
+  double tilt = 0;
+};
+
 /// Pinhole intrinsics in pixels; the optical frame is z forward, x right, y down (REP 103).
 struct CameraIntrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;

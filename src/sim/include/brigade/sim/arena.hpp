@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "brigade/core/params.hpp"
+#include "brigade/sim/fires.hpp"
 #include "brigade/sim/world.hpp"
 
 namespace brigade::sim {
@@ -90,6 +91,9 @@ struct ArenaSpec {
   std::vector<MaterialSpec> materials{MaterialSpec{}};
   std::vector<BoxSpec> boxes;
   std::vector<WallSpec> walls;
+  double ambient_celsius = 35.0;
+  double sky_celsius = -10.0;
+  std::vector<FireSpec> fire_sites;  ///< where the rules allow fires; a scenario draws from these
   void visit(ParamVisitor& v) {
     v.value("name", name, "arena name");
     v.value("bounds_min", bounds_min, "minimum corner of the arena volume [m]");
@@ -99,6 +103,9 @@ struct ArenaSpec {
     v.list("materials", materials, "surface materials and their temperatures");
     v.list("boxes", boxes, "solid boxes: slabs, scaffolds, obstacles");
     v.list("walls", walls, "walls with openings");
+    v.value("ambient_celsius", ambient_celsius, "air temperature [deg C]", {.min = -40.0, .max = 60.0});
+    v.value("sky_celsius", sky_celsius, "thermal reading of clear sky [deg C]", {.min = -100.0, .max = 60.0});
+    v.list("fire_sites", fire_sites, "candidate fire positions by kind and floor (a scenario draws from them)");
     v.check((bounds_max.array() > bounds_min.array()).all(), "bounds_max", "must exceed bounds_min on every axis");
   }
 };

@@ -61,4 +61,40 @@ class LidarModel {
   std::vector<Eigen::Vector3f> directions_;
 };
 
+/// A planar scanning rangefinder (Hokuyo UTM-30LX by default: 270 deg, 0.25 deg steps, 40 Hz,
+/// 0.1-30 m). Its sweep lasts 25 ms, so it is cast from the pose at mid-sweep.
+struct PlanarLidarParams {
+  bool enabled = false;
+  Eigen::Vector3d offset{0.35, 0.0, 0.35};  ///< on the body [m]
+  double fov_deg = 270.0;
+  int beams = 1081;
+  double rate_hz = 40.0;
+  double min_range_m = 0.1;
+  double max_range_m = 30.0;
+  double range_noise_m = 0.01;
+  void visit(ParamVisitor& v) {
+    v.value("enabled", enabled, "the platform carries this sensor");
+    v.value("offset", offset, "position on the body [m]");
+    v.value("fov_deg", fov_deg, "angular field, centred on the body x axis [deg]", {.min = 1.0, .max = 360.0});
+    v.value("beams", beams, "beams per sweep", {.min = 2, .max = 100000});
+    v.value("rate_hz", rate_hz, "sweeps per second [Hz]", positive<double>());
+    v.value("min_range_m", min_range_m, "closest return [m]", {.min = 0.0});
+    v.value("max_range_m", max_range_m, "farthest return [m]", positive<double>());
+    v.value("range_noise_m", range_noise_m, "range noise std [m]", {.min = 0.0, .max = 1.0});
+    v.check(max_range_m > min_range_m, "max_range_m", "must be above min_range_m");
+  }
+};
+
+class PlanarLidarModel {
+ public:
+  explicit PlanarLidarModel(PlanarLidarParams params) : params_(params) {}
+  const PlanarLidarParams& params() const { return params_; }
+  /// One sweep from `sensor_pose` (world), beams counter-clockwise from -fov/2.
+  msgs::LaserScan scan(const RayCaster& caster, const Pose3& sensor_pose, Time stamp, const RandomStream& noise,
+                       const std::string& frame_id) const;
+
+ private:
+  PlanarLidarParams params_;
+};
+
 }  // namespace brigade::sim

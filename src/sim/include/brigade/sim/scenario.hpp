@@ -3,14 +3,20 @@
 // seed and the duration. Files: scenarios/<name>/default.yaml, robots/<platform>.yaml.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "brigade/core/params.hpp"
 #include "brigade/sim/arena.hpp"
+#include "brigade/sim/blanket.hpp"
+#include "brigade/sim/fires.hpp"
 #include "brigade/sim/lidar.hpp"
+#include "brigade/sim/pan_tilt.hpp"
 #include "brigade/sim/sensor_models.hpp"
+#include "brigade/sim/thermal_camera.hpp"
 #include "brigade/sim/vehicles.hpp"
+#include "brigade/sim/water_jet.hpp"
 
 namespace brigade::sim {
 
@@ -27,6 +33,13 @@ struct RobotProfile {
   GpsParams gps;
   UavDynamicsParams uav;
   UgvDynamicsParams ugv;
+  std::vector<ThermalCameraParams> thermal_cameras{ThermalCameraParams{}};
+  bool has_pump = true;
+  PumpParams pump;
+  bool has_pan_tilt = false;
+  PanTiltParams pan_tilt;
+  BlanketParams blanket;
+  PlanarLidarParams lidar2d;
   void visit(ParamVisitor& v) {
     v.choice("platform", platform, "platform name", {"m600", "m210", "siar"});
     v.choice("kind", kind, "aerial or ground vehicle", {"uav", "ugv"});
@@ -39,6 +52,16 @@ struct RobotProfile {
     v.group("gps", gps, "GPS receiver (UAVs)");
     v.group("uav", uav, "UAV dynamics (kind uav)");
     v.group("ugv", ugv, "UGV dynamics (kind ugv)");
+    v.list("thermal_cameras", thermal_cameras, "radiometric thermal cameras");
+    v.value("has_pump", has_pump, "carries a pump and a water tank");
+    v.group("pump", pump, "pump and nozzle");
+    v.value("has_pan_tilt", has_pan_tilt, "carries a pan & tilt unit (camera and hose)");
+    v.group("pan_tilt", pan_tilt, "pan & tilt unit");
+    v.group("blanket", blanket, "fire blanket gripper and fall (when blankets > 0)");
+    v.group("lidar2d", lidar2d, "planar LIDAR for obstacle avoidance");
+    bool mounts_ok = has_pan_tilt || pump.mount != "pan_tilt";
+    for (const auto& c : thermal_cameras) mounts_ok = mounts_ok && (has_pan_tilt || c.mount != "pan_tilt");
+    v.check(mounts_ok, "has_pan_tilt", "a camera or the nozzle is mounted on the pan & tilt unit, which this platform lacks");
   }
 };
 
@@ -48,6 +71,7 @@ struct RobotSpec {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   std::vector<GpsFault> gps_faults;
+  std::vector<double> landing_zone;  ///< [x, y, z]; empty: where it started
   RobotProfile loaded;  ///< filled by loadScenario
   void visit(ParamVisitor& v) {
     v.value("name", name, "robot name (its host on the Bus)");
@@ -55,6 +79,8 @@ struct RobotSpec {
     v.value("start", start, "start position of the base [m]");
     v.value("yaw", yaw, "start heading [rad]", {.min = -7.0, .max = 7.0});
     v.list("gps_faults", gps_faults, "GPS faults of this robot");
+    v.values("landing_zone", landing_zone, "its own landing zone [x, y, z] (default: the start)");
+    v.check(landing_zone.empty() || landing_zone.size() == 3, "landing_zone", "must be [x, y, z]");
   }
 };
 
@@ -69,6 +95,53 @@ struct WindSpec {
   }
 };
 
+/// Per-trial clutter drawn from the seed: boxes a prior map does not have.
+struct RandomClutterSpec {
+  int count = 0;
+  Eigen::Vector3d region_min{-20.0, -12.0, 0.0};
+  Eigen::Vector3d region_max{24.0, 18.0, 0.0};
+  double min_size_m = 0.6;
+  double max_size_m = 2.0;
+  double max_height_m = 1.6;
+  double keep_clear_m = 2.5;  ///< from robots' starts, fires, the take-off zone and other geometry
+  std::string material = "concrete";
+  void visit(ParamVisitor& v) {
+    v.value("count", count, "number of boxes", {.min = 0, .max = 200});
+    v.value("region_min", region_min, "minimum corner of the area they stand in [m] (z ignored)");
+    v.value("region_max", region_max, "maximum corner of the area [m] (z ignored)");
+    v.value("min_size_m", min_size_m, "smallest footprint side [m]", positive<double>());
+    v.value("max_size_m", max_size_m, "largest footprint side [m]", positive<double>());
+    v.value("max_height_m", max_height_m, "tallest box [m]", positive<double>());
+    v.value("keep_clear_m", keep_clear_m, "clearance kept around robots, fires and geometry [m]", {.min = 0.0});
+    v.value("material", material, "arena material of the boxes");
+    v.check(max_size_m >= min_size_m, "max_size_m", "must not be below min_size_m");
+  }
+};
+
+/// An axis-aligned area on the ground.
+struct ZoneSpec {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  bool empty() const { return !(max.array() > min.array()).head<2>().all(); }
+  bool contains(const Eigen::Vector3d& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+  void visit(ParamVisitor& v) {
+    v.value("min", min, "minimum corner [m]");
+    v.value("max", max, "maximum corner [m]");
+  }
+};
+
+/// A reset the team calls (refill, battery, blanket): points are kept, the run becomes manual.
+struct ResetSpec {
+  double time_s = 0.0;
+  std::string robot;
+  void visit(ParamVisitor& v) {
+    v.value("time_s", time_s, "when [s of simulated time]", {.min = 0.0});
+    v.value("robot", robot, "which robot is refilled");
+  }
+};
+
 struct ScenarioSpec {
   std::string name = "scenario";
   std::string arena = "arena.yaml";
@@ -78,6 +151,14 @@ struct ScenarioSpec {
   std::vector<double> geo_origin{24.4167, 54.4350, 5.0};
   WindSpec wind;
   std::vector<RobotSpec> robots;
+  std::string variant = "challenge3";
+  std::string fire_placement = "drawn";
+  std::vector<FireSpec> fires;
+  FireTargetParams fire_targets;
+  std::vector<BoxSpec> clutter;
+  RandomClutterSpec random_clutter;
+  ZoneSpec takeoff_zone;
+  std::vector<ResetSpec> resets;
   void visit(ParamVisitor& v) {
     v.value("name", name, "scenario name");
     v.value("arena", arena, "arena description, relative to this file");
@@ -87,6 +168,16 @@ struct ScenarioSpec {
     v.values("geo_origin", geo_origin, "latitude [deg], longitude [deg], altitude [m] of the map origin", {}, 3);
     v.group("wind", wind, "wind and gusts");
     v.list("robots", robots, "the team");
+    v.choice("variant", variant, "rules: challenge3 (8 fires, 15 min) or grand_challenge (no blanket fires, 25 min)",
+             {"challenge3", "grand_challenge"});
+    v.choice("fire_placement", fire_placement, "drawn from the arena's fire sites under the seed, or fixed by 'fires'",
+             {"drawn", "fixed"});
+    v.list("fires", fires, "the fires when fire_placement is fixed");
+    v.group("fire_targets", fire_targets, "target sizes of the rules");
+    v.list("clutter", clutter, "per-trial boxes the prior map does not have");
+    v.group("random_clutter", random_clutter, "per-trial boxes drawn from the seed");
+    v.group("takeoff_zone", takeoff_zone, "the shared take-off zone every UAV starts in (empty: anywhere)");
+    v.list("resets", resets, "resets called during the trial");
   }
 };
 
@@ -94,10 +185,12 @@ struct Scenario {
   std::filesystem::path file;
   ScenarioSpec spec;
   World world;
+  std::vector<Fire> fires;
 };
 
-/// Loads a scenario, its arena and its robot profiles; checks that robots start in free space
-/// and that names are unique. Errors name the file and key.
-Scenario loadScenario(const std::filesystem::path& file);
+/// Loads a scenario, its arena and its robot profiles; places fires (drawn or fixed) and clutter;
+/// checks that robots start in free space, names are unique, fires sit on surfaces. Errors name
+/// the file and key. `seed` overrides the file's seed (fires and clutter are drawn from it).
+Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint64_t> seed = std::nullopt);
 
 }  // namespace brigade::sim

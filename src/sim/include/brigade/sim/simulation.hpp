@@ -5,8 +5,11 @@
 // sim, scoring and evaluation read.
 //
 // Topics of robot R: R/lidar/points (PointCloud), R/imu (Imu), R/altitude (Altitude, UAVs),
-// R/gps/fix (GpsFix, UAVs); commands R/cmd_vel (VelocityCommand), R/flight_mode
-// (FlightModeCommand); truth /sim/R/ground_truth (Odometry, at the physics rate).
+// R/gps/fix (GpsFix, UAVs), R/thermal/<camera>/image (ThermalImage), R/scan (LaserScan, planar
+// LIDAR), R/pan_tilt/state (PanTiltState), R/payload (PayloadState); commands R/cmd_vel
+// (VelocityCommand), R/flight_mode (FlightModeCommand), R/pump (PumpCommand), R/pan_tilt
+// (PanTiltCommand), R/magnets (MagnetCommand); truth /sim/R/ground_truth (Odometry, at the
+// physics rate).
 
 #include <deque>
 #include <memory>
@@ -16,6 +19,7 @@
 #include "brigade/comm/bus.hpp"
 #include "brigade/comm/in_process_network.hpp"
 #include "brigade/sim/scenario.hpp"
+#include "brigade/sim/scoring.hpp"
 
 namespace brigade::sim {
 
@@ -49,6 +53,13 @@ struct SimStatistics {
   std::uint64_t altimeter_messages = 0;
   std::uint64_t gps_fixes = 0;
   std::uint64_t gps_no_fix = 0;
+  std::uint64_t thermal_frames = 0;
+  std::uint64_t planar_scans = 0;
+  std::vector<bool> fire_seen;  ///< per fire: some thermal camera showed it (>= 3 pixels)
+  double water_emitted_ml = 0;
+  double water_on_target_ml = 0;
+  int blankets_released = 0;
+  int resets = 0;
   std::vector<Collision> collisions;
   Digest digest;
 };
@@ -74,11 +85,28 @@ class Simulation {
   Truth truth(std::size_t robot) const;
   std::size_t robotCount() const;
 
+  const std::vector<Fire>& fires() const { return scenario_.fires; }
+  /// What each fire has received so far (water on target, blanket cover, by whom).
+  std::vector<FireOutcome> fireOutcomes() const;
+  TrialScore score() const;
+  /// The best score this team could reach without a reset (scoring.hpp).
+  double maxAchievable() const;
+  bool manualMode() const { return manual_mode_; }
+  /// How fire `i` looks at `t` (flame flicker, blankets on it).
+  FireAppearance appearance(std::size_t fire, Time t) const;
+
  private:
   struct Robot;
+  struct FireState;
+  struct ReleasedBlanket;
   void physicsStep(double dt);
   void scheduleEvery(Duration period, Duration phase, std::function<void()> fn);
   void scanLidar(Robot& r, Time now);
+  void captureThermal(Robot& r, std::size_t camera, Time now);
+  void stepActuators(Robot& r, double dt, Time now);
+  void blanketLanded(const ReleasedBlanket& b);
+  void reset(Robot& r);
+  Pose3 mountPose(const Robot& r, const Pose3& body, const std::string& mount) const;
 
   Scenario scenario_;
   comm::InProcessNetwork* network_;
@@ -87,6 +115,9 @@ class Simulation {
   RandomStream random_;
   SimStatistics stats_;
   std::uint64_t physics_steps_ = 0;
+  std::vector<FireState> fire_state_;
+  std::vector<ReleasedBlanket> released_;
+  bool manual_mode_ = false;
 };
 
 }  // namespace brigade::sim

@@ -58,6 +58,8 @@ struct World {
   Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero();
   double ground_z = 0.0;
+  double ambient_celsius = 35.0;  ///< air temperature: what low-emissivity surfaces reflect
+  double sky_celsius = -10.0;     ///< what a thermal camera reads for clear sky
 
   std::uint32_t addMaterial(Material m);
   std::uint32_t addSurface(Surface s);
