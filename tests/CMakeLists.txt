@@ -51,6 +51,9 @@ brigade_cli_test(map_info_not_a_map EXIT 1 REQUIRES eval/kitti00/KITTI_00_gt.txt
 set(S ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3)
 brigade_cli_test(sim_default_short EXIT 0 MATCH "\"collisions\": \\[\\]"
                  ARGS sim --scenario ${S}/default.yaml --seconds 5 --json)
+# 40 s: the first UAV is up and its front camera has a facade fire in view.
+brigade_cli_test(sim_sees_fires EXIT 0 MATCH "\"fires_visible\": [1-8],"
+                 ARGS sim --scenario ${S}/default.yaml --seconds 40 --json)
 brigade_cli_test(sim_missing_scenario EXIT 105 MATCH "does not exist" ARGS sim --scenario /nonexistent.yaml)
 brigade_cli_test(sim_bad_scenario EXIT 1 MATCH "arena.yaml: line 9: key 'bounds_min': unknown key"
                  ARGS sim --scenario ${S}/arena.yaml --seconds 1)

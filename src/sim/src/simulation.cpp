@@ -331,8 +331,9 @@ void Simulation::stepActuators(Robot& r, double dt, Time now) {
       if (caster_->cast(Ray{up_from, {0, 0, 1}, 0.0f, 30.0f}).hit()) wind.setZero();
       std::vector<double> ml(scenario_.fires.size(), 0.0);
       r.jet->advance(dt, wind, *caster_, scenario_.fires, ml);
+      const bool in_time = now.seconds() <= timeLimitSeconds();  // the judges stop counting at the limit
       for (std::size_t i = 0; i < ml.size(); ++i) {
-        if (ml[i] <= 0) continue;
+        if (ml[i] <= 0 || !in_time) continue;
         fire_state_[i].water_ml += ml[i];
         stats_.water_on_target_ml += ml[i];
         if (fire_state_[i].by == Attacker::None) fire_state_[i].by = r.uav ? Attacker::Uav : Attacker::Ugv;
@@ -342,10 +343,12 @@ void Simulation::stepActuators(Robot& r, double dt, Time now) {
   if (!r.blankets.empty()) {
     r.blankets.front().step(dt, body, r.velocity(), body.translation(), wind, [](double, double) { return 0.0; });
   }
-  (void)now;
 }
 
+double Simulation::timeLimitSeconds() const { return scenario_.spec.variant == "grand_challenge" ? 1500.0 : 900.0; }
+
 void Simulation::blanketLanded(const ReleasedBlanket& b) {
+  if (network_->now().seconds() > timeLimitSeconds()) return;
   const GroundCover cover = b.blanket.cover();
   for (std::size_t i = 0; i < scenario_.fires.size(); ++i) {
     const Fire& f = scenario_.fires[i];

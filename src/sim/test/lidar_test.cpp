@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include "brigade/sim/lidar.hpp"
+#include "brigade/sim/pan_tilt.hpp"
 
 namespace brigade::sim {
 namespace {
@@ -75,6 +76,48 @@ TEST(Lidar, ScansAreIdenticalWhateverTheThreadCount) {
   }
   EXPECT_EQ(one.points, two.points);
   EXPECT_EQ(one.ring, two.ring);
+}
+
+}  // namespace
+}  // namespace brigade::sim
+
+namespace brigade::sim {
+namespace {
+
+TEST(PlanarLidar, RangesRunCounterClockwiseOverItsField) {
+  const RayCaster caster(room());
+  PlanarLidarParams p;
+  p.range_noise_m = 0;
+  const PlanarLidarModel lidar(p);
+  Pose3 pose = Pose3::Identity();
+  pose.translation() = Eigen::Vector3d(0, 0, 1);
+  const auto scan = lidar.scan(caster, pose, Time{}, RandomStream(1), "laser");
+  ASSERT_EQ(scan.ranges.size(), 1081u);
+  EXPECT_NEAR(scan.angle_min, -135.0 * kPi / 180.0, 1e-6);
+  EXPECT_NEAR(scan.angle_increment, 0.25 * kPi / 180.0, 1e-7);
+  EXPECT_NEAR(scan.ranges[540], 5.0, 1e-4);         // straight ahead: the wall at x = 5
+  EXPECT_NEAR(scan.ranges[540 + 360], 4.0, 1e-4);   // 90 deg to the left: y = 4
+  EXPECT_NEAR(scan.ranges[540 - 360], 4.0, 1e-4);   // to the right: y = -4
+  EXPECT_NEAR(scan.scan_time, 0.025f, 1e-7);
+}
+
+TEST(PanTilt, SlewsAtItsRateWithinItsLimits) {
+  PanTiltUnit unit(PanTiltParams{});
+  msgs::PanTiltCommand c;
+  c.pan = 1.0;
+  c.tilt = 2.0;  // beyond the 60 deg limit
+  unit.command(c);
+  for (int k = 0; k < 50; ++k) unit.step(0.01);
+  EXPECT_NEAR(unit.pan(), 0.5 * 60 * kPi / 180, 1e-9);
+  for (int k = 0; k < 200; ++k) unit.step(0.01);
+  EXPECT_NEAR(unit.pan(), 1.0, 1e-9);
+  EXPECT_NEAR(unit.tilt(), 60 * kPi / 180, 1e-9);
+  c.mode = msgs::PanTiltCommand::Mode::Velocity;
+  c.pan = -0.2;
+  c.tilt = 0;
+  unit.command(c);
+  for (int k = 0; k < 100; ++k) unit.step(0.01);
+  EXPECT_NEAR(unit.pan(), 0.8, 1e-9);
 }
 
 }  // namespace

@@ -92,6 +92,8 @@ class Simulation {
   /// The best score this team could reach without a reset (scoring.hpp).
   double maxAchievable() const;
   bool manualMode() const { return manual_mode_; }
+  /// Water and blankets count until this time: 15 minutes, 25 in the grand challenge.
+  double timeLimitSeconds() const;
   /// How fire `i` looks at `t` (flame flicker, blankets on it).
   FireAppearance appearance(std::size_t fire, Time t) const;
 
