@@ -14,6 +14,7 @@ using Action = std::function<int()>;
 void addEvalCommand(CLI::App& app, Action& action);
 void addMapCommand(CLI::App& app, Action& action);
 void addSimCommand(CLI::App& app, Action& action);
+void addBenchCommand(CLI::App& app, Action& action);
 
 /// Prints `j` to stdout, indented, with a final newline.
 void printJson(const nlohmann::json& j);

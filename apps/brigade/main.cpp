@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   brigade::app::addEvalCommand(app, action);
   brigade::app::addMapCommand(app, action);
   brigade::app::addSimCommand(app, action);
+  brigade::app::addBenchCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

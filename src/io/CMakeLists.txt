@@ -1,6 +1,6 @@
 brigade_module(io
   SOURCES src/files.cpp src/pointcloud_io.cpp src/octomap_io.cpp src/pose_array_scan.cpp
-          src/radiometric_tiff.cpp src/trajectory.cpp src/trajectory_metrics.cpp
+          src/radiometric_tiff.cpp src/trajectory.cpp src/trajectory_metrics.cpp src/movingai.cpp
   PUBLIC_DEPS brigade::core brigade::msgs
   PRIVATE_DEPS octomap octomath TIFF::TIFF)
 

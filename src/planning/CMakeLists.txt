@@ -1,0 +1,5 @@
+brigade_module(planning
+  SOURCES src/lazy_theta_star.cpp
+  PUBLIC_DEPS brigade::core brigade::msgs brigade::map)
+
+brigade_test(planning_test SOURCES test/lazy_theta_star_test.cpp DEPS brigade::planning)

@@ -1,0 +1,97 @@
+#pragma once
+// Lazy Theta* (Nash, Koenig and Tovey, AAAI 2010) on 8-connected 2D and 26-connected 3D grids,
+// with the paper's two safety changes (DESIGN.md section 3):
+//  (1) a link from p to s costs its length times (1 + C_w * mean c along it), where
+//      c(d) = exp(-k * max(0, d - r)) is high near obstacles (d: clearance of the cells the link
+//      runs through, exactly weighted by the length inside each);
+//  (2) a vertex may take its grandparent as parent only within the maximum line-of-sight
+//      distance LoS (Algorithm 1's SetVertex test read as: re-parent when there is NO line of
+//      sight OR the distance exceeds LoS).
+// With C_w = 0 and LoS = infinity it is plain Lazy Theta*: line of sight is checked lazily, once,
+// when a vertex is expanded. With C_w > 0 the cost of a link needs the walk along it anyway, so
+// line of sight is checked with it (as Theta* does) and the lazy check is skipped. Where UPO's
+// implementation differs, see docs/planning.md.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "brigade/core/params.hpp"
+#include "brigade/map/nav_grid.hpp"
+
+namespace brigade::planning {
+
+struct LazyThetaStarParams {
+  double cost_weight = 0.0;  ///< C_w in [0, 1]: 0 is the original algorithm
+  double max_los_m = std::numeric_limits<double>::infinity();  ///< LoS; infinity is the original
+  double cost_decay_per_m = 1.0;   ///< k of c(d)
+  double cost_radius_m = 0.0;      ///< r of c(d): clearance below this costs the most
+  std::size_t max_expansions = 20'000'000;  ///< a search that needs more fails (no hang)
+  void visit(ParamVisitor& v) {
+    v.value("cost_weight", cost_weight, "C_w: weight of the obstacle cost", {.min = 0.0, .max = 100.0});
+    v.value("max_los_m", max_los_m, "LoS: longest parent link [m] (.inf: unlimited)", positive<double>());
+    v.value("cost_decay_per_m", cost_decay_per_m, "k: decay of the obstacle cost with clearance [1/m]", positive<double>());
+    v.value("cost_radius_m", cost_radius_m, "r: clearance at and below which the cost is 1 [m]", {.min = 0.0});
+    v.value("max_expansions", max_expansions, "expansions before giving up", {.min = std::size_t{1}});
+  }
+};
+
+struct SearchStatistics {
+  std::size_t expanded_nodes = 0;
+  std::size_t los_checks = 0;
+  double ms = 0.0;
+};
+
+struct GridPath {
+  bool found = false;
+  std::string failure;                 ///< why not, when not found
+  std::vector<Eigen::Vector3i> cells;  ///< vertices, start first
+  double length_cells = 0.0;           ///< Euclidean length in cells
+  double cost_cells = 0.0;             ///< the search's cost (length plus obstacle cost)
+  SearchStatistics stats;
+};
+
+class LazyThetaStar {
+ public:
+  /// The planner keeps a reference to `grid`; scratch arrays are reused across queries.
+  LazyThetaStar(const map::NavGrid& grid, LazyThetaStarParams params);
+
+  const LazyThetaStarParams& params() const { return params_; }
+  /// A path between cell centres on the inflated grid; start and goal must be free.
+  GridPath plan(const Eigen::Vector3i& start, const Eigen::Vector3i& goal);
+
+ private:
+  struct Open {
+    float f, g;
+    std::uint32_t index;
+  };
+  double linkCost(std::uint32_t from, std::uint32_t to, bool& clear);
+  double distance(std::uint32_t a, std::uint32_t b) const;
+  Eigen::Vector3i cellOf(std::uint32_t i) const;
+  bool seen(std::uint32_t i) const { return mark_[i] >= query_; }
+  bool closed(std::uint32_t i) const { return mark_[i] == query_ + 1; }
+
+  const map::NavGrid* grid_;
+  LazyThetaStarParams params_;
+  std::vector<Eigen::Vector3i> moves_;
+  std::vector<std::vector<Eigen::Vector3i>> move_sides_;  ///< cells each move must not squeeze between
+  std::vector<float> cell_cost_;   ///< c(d) per cell (when C_w > 0)
+  std::vector<float> g_;
+  std::vector<std::uint32_t> parent_;
+  std::vector<std::uint32_t> mark_;  ///< query_ when seen, query_ + 1 when closed
+  std::uint32_t query_ = 0;
+  std::vector<Open> heap_;
+  SearchStatistics* stats_ = nullptr;
+};
+
+/// The straight-line length of a path of cells, in cells.
+double pathLengthCells(const std::vector<Eigen::Vector3i>& cells);
+/// True when every segment has line of sight on `mask` (e.g. the uninflated obstacles).
+bool pathIsValid(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid, bool use_obstacles_only);
+/// The smallest clearance [m] over the cells the path runs through.
+double pathMinClearance(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid);
+
+}  // namespace brigade::planning
