@@ -41,7 +41,7 @@ struct Tally {
       ++not_found;
       return;
     }
-    if (planning::pathIsValid(p.cells, grid, true)) ++valid;
+    if (planning::pathIsValid(p, grid, true)) ++valid;
     else ++invalid;
     if (reference > 0) {
       ratio_sum += p.length_cells / reference;
@@ -58,12 +58,15 @@ void addBenchCommand(CLI::App& app, Action& action) {
 
   struct Options2d {
     std::string scen, anya;
+    std::string vertices = "corners";
     bool json = false;
   };
   auto o2 = std::make_shared<Options2d>();
   auto* planner = bench->add_subcommand("planner", "Lazy Theta* (C_w = 0, LoS = inf) on a Moving AI 2D scenario file");
   planner->add_option("--scen", o2->scen, "Moving AI .map.scen (the .map beside it is loaded)")->required()->check(CLI::ExistingFile);
   planner->add_option("--anya", o2->anya, "Anya result CSV with the any-angle optimum per query")->check(CLI::ExistingFile);
+  planner->add_option("--vertices", o2->vertices, "path vertices at cell corners (Theta*'s grid points, default) or centres")
+      ->check(CLI::IsMember({"corners", "centres"}));
   planner->add_flag("--json", o2->json, "print the result as JSON");
   planner->callback([o2, &action] {
     action = [o2] {
@@ -72,7 +75,9 @@ void addBenchCommand(CLI::App& app, Action& action) {
       std::map<std::array<int, 4>, double> anya;
       if (!o2->anya.empty())
         for (const auto& q : io::readAnyaResults(o2->anya)) anya[{q.start.x(), q.start.y(), q.goal.x(), q.goal.y()}] = q.optimal;
-      planning::LazyThetaStar lts(grid, {});
+      planning::LazyThetaStarParams params;
+      params.vertices = o2->vertices;
+      planning::LazyThetaStar lts(grid, params);
       Tally t;
       double anya_sum = 0, anya_max = 0;
       std::size_t anya_n = 0;
@@ -88,6 +93,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
         }
       }
       nlohmann::json j = {{"scen", o2->scen},
+                          {"vertices", o2->vertices},
                           {"queries", t.queries},
                           {"valid", t.valid},
                           {"invalid", t.invalid},

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "brigade/core/clock.hpp"
+#include "brigade/core/error.hpp"
 #include "brigade/planning/line_of_sight.hpp"
 
 namespace brigade::planning {
@@ -19,10 +20,23 @@ CellMask maskOf(const map::NavGrid& grid, bool obstacles_only) {
   return {obstacles_only ? grid.obstacleMask().data() : grid.blockedMask().data(), grid.geometry().size};
 }
 
+bool visibleOn(const CellMask& mask, bool corners, const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  return corners ? walkCornerSegment2D(mask, a, b, [](std::size_t, double) {}) : lineOfSight(mask, a, b);
+}
+
+template <class Visit>
+bool walkOn(const CellMask& mask, bool corners, const Eigen::Vector3i& a, const Eigen::Vector3i& b, Visit&& visit) {
+  return corners ? walkCornerSegment2D(mask, a, b, visit) : walkSegment(mask, a, b, visit);
+}
+
 }  // namespace
 
 LazyThetaStar::LazyThetaStar(const map::NavGrid& grid, LazyThetaStarParams params) : grid_(&grid), params_(params) {
   const bool flat = grid.is2D();
+  corners_ = params_.vertices == "corners";
+  if (corners_ && !flat) throw Error("Lazy Theta*: vertices at cell corners are for 2D grids only");
+  nodes_ = grid.geometry();
+  if (corners_) nodes_.size += Eigen::Vector3i(1, 1, 0);
   for (int dz = flat ? 0 : -1; dz <= (flat ? 0 : 1); ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -42,19 +56,48 @@ LazyThetaStar::LazyThetaStar(const map::NavGrid& grid, LazyThetaStarParams param
             }
         move_sides_.push_back(sides);
       }
-  const std::size_t n = grid.geometry().cellCount();
+  const std::size_t n = nodes_.cellCount();
   g_.assign(n, kInf);
   parent_.assign(n, kNoParent);
   mark_.assign(n, 0);
   if (params_.cost_weight > 0) {
-    cell_cost_.resize(n);
+    const std::size_t cells = grid.geometry().cellCount();
+    cell_cost_.resize(cells);
     const auto& d = grid.clearances();
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < cells; ++i)
       cell_cost_[i] = static_cast<float>(std::exp(-params_.cost_decay_per_m * std::max(0.0, static_cast<double>(d[i]) - params_.cost_radius_m)));
   }
 }
 
-Eigen::Vector3i LazyThetaStar::cellOf(std::uint32_t i) const { return grid_->geometry().cellAt(i); }
+Eigen::Vector3i LazyThetaStar::cellOf(std::uint32_t i) const { return nodes_.cellAt(i); }
+
+bool LazyThetaStar::vertexUsable(const Eigen::Vector3i& v, bool endpoint) const {
+  const CellMask mask = maskOf(*grid_, false);
+  if (!corners_) return !mask.isBlocked(v);
+  if (!nodes_.contains(v)) return false;
+  // A grid point needs a free cell around it, and is no vertex where two blocked cells touch
+  // diagonally: a path through it would squeeze between them.
+  auto blocked = [&](int dx, int dy) { return mask.isBlocked(v + Eigen::Vector3i(dx, dy, 0)); };
+  // (The start and goal may sit there: the robot is where it is.)
+  if (!endpoint && ((blocked(-1, -1) && blocked(0, 0)) || (blocked(0, -1) && blocked(-1, 0)))) return false;
+  return !(blocked(-1, -1) && blocked(0, 0) && blocked(0, -1) && blocked(-1, 0));
+}
+
+bool LazyThetaStar::visible(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const {
+  return visibleOn(maskOf(*grid_, false), corners_, a, b);
+}
+
+bool LazyThetaStar::moveAllowed(const Eigen::Vector3i& from, std::size_t m) const {
+  const Eigen::Vector3i to = from + moves_[m];
+  if (corners_) return vertexUsable(to, to == goal_) && visible(from, to);
+  const CellMask mask = maskOf(*grid_, false);
+  if (mask.isBlocked(to)) return false;
+  const auto& sides = move_sides_[m];
+  if (sides.size() == 2) return !(mask.isBlocked(from + sides[0]) && mask.isBlocked(from + sides[1]));
+  for (const auto& s : sides)
+    if (mask.isBlocked(from + s)) return false;
+  return true;
+}
 
 double LazyThetaStar::distance(std::uint32_t a, std::uint32_t b) const { return (cellOf(a) - cellOf(b)).cast<double>().norm(); }
 
@@ -65,22 +108,25 @@ double LazyThetaStar::linkCost(std::uint32_t from, std::uint32_t to, bool& clear
     return length;
   }
   double mean = 0;
-  clear = walkSegment(maskOf(*grid_, false), cellOf(from), cellOf(to), [&](std::size_t i, double fraction) { mean += cell_cost_[i] * fraction; });
+  clear = walkOn(maskOf(*grid_, false), corners_, cellOf(from), cellOf(to), [&](std::size_t i, double fraction) { mean += cell_cost_[i] * fraction; });
   return length * (1.0 + params_.cost_weight * mean);
 }
 
 GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i& goal) {
   Stopwatch clock;
   GridPath out;
+  out.corners = corners_;
   stats_ = &out.stats;
-  const auto& geo = grid_->geometry();
+  const auto& geo = nodes_;
   auto failed = [&](std::string why) {
     out.failure = std::move(why);
     out.stats.ms = clock.seconds() * 1e3;
     return out;
   };
-  if (grid_->blocked(start)) return failed(fmt::format("start cell ({}, {}, {}) is blocked or outside the grid", start.x(), start.y(), start.z()));
-  if (grid_->blocked(goal)) return failed(fmt::format("goal cell ({}, {}, {}) is blocked or outside the grid", goal.x(), goal.y(), goal.z()));
+  const char* what = corners_ ? "point" : "cell";
+  goal_ = goal;
+  if (!vertexUsable(start, true)) return failed(fmt::format("start {} ({}, {}, {}) is blocked or outside the grid", what, start.x(), start.y(), start.z()));
+  if (!vertexUsable(goal, true)) return failed(fmt::format("goal {} ({}, {}, {}) is blocked or outside the grid", what, goal.x(), goal.y(), goal.z()));
   if (query_ >= 0xfffffff0u) {
     std::fill(mark_.begin(), mark_.end(), 0);
     query_ = 0;
@@ -88,7 +134,6 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   query_ += 2;
   const bool cost_mode = params_.cost_weight > 0;
   const double los_cells = params_.max_los_m / geo.resolution;
-  const CellMask mask = maskOf(*grid_, false);
   const auto s0 = static_cast<std::uint32_t>(geo.indexOf(start)), sg = static_cast<std::uint32_t>(geo.indexOf(goal));
   const Eigen::Vector3d goal_d = goal.cast<double>();
   auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((c.cast<double>() - goal_d).norm()); };
@@ -97,15 +142,6 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   auto push = [&](std::uint32_t i, const Eigen::Vector3i& c) {
     heap_.push_back({g_[i] + h(c), g_[i], i});
     std::push_heap(heap_.begin(), heap_.end(), worse);
-  };
-  auto moveAllowed = [&](const Eigen::Vector3i& from, std::size_t m) {
-    const Eigen::Vector3i to = from + moves_[m];
-    if (mask.isBlocked(to)) return false;
-    const auto& sides = move_sides_[m];
-    if (sides.size() == 2) return !(mask.isBlocked(from + sides[0]) && mask.isBlocked(from + sides[1]));
-    for (const auto& s : sides)
-      if (mask.isBlocked(from + s)) return false;
-    return true;
   };
   heap_.clear();
   g_[s0] = 0;
@@ -127,7 +163,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
       bool reparent = (cp - cs).cast<double>().norm() > los_cells;
       if (!reparent && !cost_mode) {
         ++out.stats.los_checks;
-        reparent = !lineOfSight(mask, cp, cs);
+        reparent = !visible(cp, cs);
       }
       if (reparent) {
         float best = kInf;
@@ -197,23 +233,33 @@ double pathLengthCells(const std::vector<Eigen::Vector3i>& cells) {
   return length;
 }
 
-bool pathIsValid(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid, bool use_obstacles_only) {
+bool pathIsValid(const GridPath& path, const map::NavGrid& grid, bool use_obstacles_only) {
   const CellMask mask = maskOf(grid, use_obstacles_only);
+  const auto& cells = path.cells;
   if (cells.empty()) return false;
-  if (cells.size() == 1) return !mask.isBlocked(cells[0]);
   for (std::size_t i = 1; i < cells.size(); ++i)
-    if (!lineOfSight(mask, cells[i - 1], cells[i])) return false;
-  return true;
+    if (!visibleOn(mask, path.corners, cells[i - 1], cells[i])) return false;
+  return cells.size() > 1 || visibleOn(mask, path.corners, cells[0], cells[0]);
 }
 
-double pathMinClearance(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid) {
+double pathMinClearance(const GridPath& path, const map::NavGrid& grid) {
   const CellMask mask = maskOf(grid, true);
   double best = std::numeric_limits<double>::infinity();
   const auto& d = grid.clearances();
+  const auto& cells = path.cells;
   for (std::size_t i = 1; i < cells.size(); ++i)
-    walkSegment(mask, cells[i - 1], cells[i], [&](std::size_t c, double) { best = std::min(best, static_cast<double>(d[c])); });
-  if (cells.size() == 1) best = grid.clearance(cells[0]);
+    walkOn(mask, path.corners, cells[i - 1], cells[i], [&](std::size_t c, double) { best = std::min(best, static_cast<double>(d[c])); });
+  if (cells.size() == 1 && !path.corners) best = grid.clearance(cells[0]);
   return best;
+}
+
+std::vector<Eigen::Vector3d> pathPoints(const GridPath& path, const map::GridGeometry& geometry) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& c : path.cells)
+    out.push_back(path.corners  // grid points of a 2D grid, at the layer's mid-height
+                      ? Eigen::Vector3d(geometry.origin + c.cast<double>() * geometry.resolution + Eigen::Vector3d(0, 0, 0.5 * geometry.resolution))
+                      : geometry.centerOf(c));
+  return out;
 }
 
 }  // namespace brigade::planning

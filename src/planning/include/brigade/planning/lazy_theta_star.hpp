@@ -30,12 +30,17 @@ struct LazyThetaStarParams {
   double cost_decay_per_m = 1.0;   ///< k of c(d)
   double cost_radius_m = 0.0;      ///< r of c(d): clearance below this costs the most
   std::size_t max_expansions = 20'000'000;  ///< a search that needs more fails (no hang)
+  /// Where path vertices sit: cell centres (robots on voxel maps, as UPO's planner) or, in 2D,
+  /// cell corners (Theta*'s original grid points, which any-angle benchmarks use: optimal
+  /// any-angle paths bend exactly at obstacle corners).
+  std::string vertices = "centres";
   void visit(ParamVisitor& v) {
     v.value("cost_weight", cost_weight, "C_w: weight of the obstacle cost", {.min = 0.0, .max = 100.0});
     v.value("max_los_m", max_los_m, "LoS: longest parent link [m] (.inf: unlimited)", positive<double>());
     v.value("cost_decay_per_m", cost_decay_per_m, "k: decay of the obstacle cost with clearance [1/m]", positive<double>());
     v.value("cost_radius_m", cost_radius_m, "r: clearance at and below which the cost is 1 [m]", {.min = 0.0});
     v.value("max_expansions", max_expansions, "expansions before giving up", {.min = std::size_t{1}});
+    v.choice("vertices", vertices, "path vertices at cell centres or (2D) cell corners", {"centres", "corners"});
   }
 };
 
@@ -47,8 +52,9 @@ struct SearchStatistics {
 
 struct GridPath {
   bool found = false;
+  bool corners = false;                ///< vertices are grid points (cell corners), not cell centres
   std::string failure;                 ///< why not, when not found
-  std::vector<Eigen::Vector3i> cells;  ///< vertices, start first
+  std::vector<Eigen::Vector3i> cells;  ///< vertices (cells, or grid points when `corners`), start first
   double length_cells = 0.0;           ///< Euclidean length in cells
   double cost_cells = 0.0;             ///< the search's cost (length plus obstacle cost)
   SearchStatistics stats;
@@ -60,8 +66,12 @@ class LazyThetaStar {
   LazyThetaStar(const map::NavGrid& grid, LazyThetaStarParams params);
 
   const LazyThetaStarParams& params() const { return params_; }
-  /// A path between cell centres on the inflated grid; start and goal must be free.
+  /// A path on the inflated grid between two vertices (cells, or grid points in corner mode);
+  /// both must be usable (a free cell; a grid point with a free cell around it).
   GridPath plan(const Eigen::Vector3i& start, const Eigen::Vector3i& goal);
+  /// `endpoint`: a start or goal, which may also be a grid point between two diagonally touching
+  /// blocked cells.
+  bool vertexUsable(const Eigen::Vector3i& v, bool endpoint = false) const;
 
  private:
   struct Open {
@@ -69,6 +79,8 @@ class LazyThetaStar {
     std::uint32_t index;
   };
   double linkCost(std::uint32_t from, std::uint32_t to, bool& clear);
+  bool moveAllowed(const Eigen::Vector3i& from, std::size_t move) const;
+  bool visible(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const;
   double distance(std::uint32_t a, std::uint32_t b) const;
   Eigen::Vector3i cellOf(std::uint32_t i) const;
   bool seen(std::uint32_t i) const { return mark_[i] >= query_; }
@@ -76,6 +88,9 @@ class LazyThetaStar {
 
   const map::NavGrid* grid_;
   LazyThetaStarParams params_;
+  bool corners_ = false;
+  map::GridGeometry nodes_;
+  Eigen::Vector3i goal_ = Eigen::Vector3i::Zero();  ///< the grid of vertices: the cells, or the (n+1) x (m+1) grid points
   std::vector<Eigen::Vector3i> moves_;
   std::vector<std::vector<Eigen::Vector3i>> move_sides_;  ///< cells each move must not squeeze between
   std::vector<float> cell_cost_;   ///< c(d) per cell (when C_w > 0)
@@ -87,11 +102,14 @@ class LazyThetaStar {
   SearchStatistics* stats_ = nullptr;
 };
 
-/// The straight-line length of a path of cells, in cells.
+/// The straight-line length of a path of vertices, in cells.
 double pathLengthCells(const std::vector<Eigen::Vector3i>& cells);
-/// True when every segment has line of sight on `mask` (e.g. the uninflated obstacles).
-bool pathIsValid(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid, bool use_obstacles_only);
+/// True when every segment has line of sight on the grid's obstacles (`use_obstacles_only`: the
+/// uninflated map) or on its inflated cells.
+bool pathIsValid(const GridPath& path, const map::NavGrid& grid, bool use_obstacles_only);
 /// The smallest clearance [m] over the cells the path runs through.
-double pathMinClearance(const std::vector<Eigen::Vector3i>& cells, const map::NavGrid& grid);
+double pathMinClearance(const GridPath& path, const map::NavGrid& grid);
+/// The path's vertices in the world.
+std::vector<Eigen::Vector3d> pathPoints(const GridPath& path, const map::GridGeometry& geometry);
 
 }  // namespace brigade::planning

@@ -83,4 +83,66 @@ inline bool lineOfSight(const CellMask& mask, const Eigen::Vector3i& a, const Ei
   return walkSegment(mask, a, b, [](std::size_t, double) {});
 }
 
+/// The same rule for a 2D segment between grid points (cell corners: point (x, y) is the corner
+/// shared by cells (x-1..x, y-1..y)), as Theta* on corners uses: the segment may not enter a
+/// blocked cell, may run along a grid line only beside at least one free cell, and may not pass
+/// through a grid point between two diagonally touching blocked cells (whether it crosses the
+/// point diagonally or runs through it along the grid line). `visit` gets each cell
+/// the segment runs through (for a segment along a grid line: the free one beside it, or the
+/// lower-index one when both are free) with its fraction.
+template <class Visit>
+bool walkCornerSegment2D(const CellMask& mask, const Eigen::Vector3i& a, const Eigen::Vector3i& b, Visit&& visit) {
+  const int dx = b.x() - a.x(), dy = b.y() - a.y();
+  const int nx = std::abs(dx), ny = std::abs(dy);
+  auto blocked = [&](int x, int y) { return mask.isBlocked(Eigen::Vector3i(x, y, 0)); };
+  if (nx == 0 && ny == 0) return !(blocked(a.x() - 1, a.y() - 1) && blocked(a.x(), a.y() - 1) && blocked(a.x() - 1, a.y()) && blocked(a.x(), a.y()));
+  if (nx == 0 || ny == 0) {
+    // Along a grid line: each unit piece lies between two cells.
+    const int n = nx + ny, sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+    bool prev0 = false, prev1 = false;
+    for (int k = 0; k < n; ++k) {
+      const int x = a.x() + sx * k, y = a.y() + sy * k;
+      // Cells on the two sides of the piece from (x, y) to (x + sx, y + sy).
+      Eigen::Vector3i c0, c1;
+      if (sx != 0) c0 = {std::min(x, x + sx), y - 1, 0}, c1 = {std::min(x, x + sx), y, 0};
+      else c0 = {x - 1, std::min(y, y + sy), 0}, c1 = {x, std::min(y, y + sy), 0};
+      const bool b0 = mask.isBlocked(c0), b1 = mask.isBlocked(c1);
+      if (b0 && b1) return false;
+      // At the grid point between two pieces, blocked cells on opposite sides touch diagonally.
+      if (k > 0 && ((prev0 && b1) || (prev1 && b0))) return false;
+      prev0 = b0;
+      prev1 = b1;
+      const Eigen::Vector3i& c = b0 ? c1 : c0;
+      if (mask.contains(c)) visit(mask.indexOf(c), 1.0 / n);
+    }
+    return true;
+  }
+  // Events: crossings of x = integer at t = i / nx and y = integer at t = j / ny; between two
+  // events the segment is inside one cell, found from the interval's midpoint.
+  int i = 1, j = 1;
+  std::int64_t t_prev_num = 0;  // t in units of 1 / (nx * ny)
+  const std::int64_t total = static_cast<std::int64_t>(nx) * ny;
+  while (t_prev_num < total) {
+    const std::int64_t tx = static_cast<std::int64_t>(i) * ny, ty = static_cast<std::int64_t>(j) * nx;
+    const std::int64_t t = std::min(tx, ty);
+    // The cell holding the midpoint of (t_prev, t): 2 * nx * ny * position = 2 * nx * ny * a + (t_prev + t) * d.
+    const std::int64_t mid2 = t_prev_num + t;  // twice the midpoint's t, in units of 1 / total
+    const auto floorDiv = [](std::int64_t num, std::int64_t den) { return num >= 0 ? num / den : -((-num + den - 1) / den); };
+    const int cx = static_cast<int>(floorDiv(2 * total * a.x() + mid2 * dx, 2 * total));
+    const int cy = static_cast<int>(floorDiv(2 * total * a.y() + mid2 * dy, 2 * total));
+    if (blocked(cx, cy)) return false;
+    visit(mask.indexOf(Eigen::Vector3i(cx, cy, 0)), static_cast<double>(t - t_prev_num) / static_cast<double>(total));
+    if (tx == ty && t < total) {
+      // Through a grid point: the cells beside the diagonal step must not both be blocked.
+      const int gx = static_cast<int>(a.x() + (dx > 0 ? i : -i)), gy = static_cast<int>(a.y() + (dy > 0 ? j : -j));
+      const int next_x = dx > 0 ? gx : gx - 1, next_y = dy > 0 ? gy : gy - 1;  // the cell after the point
+      if (blocked(next_x, cy) && blocked(cx, next_y)) return false;
+    }
+    if (tx <= ty) ++i;
+    if (ty <= tx) ++j;
+    t_prev_num = t;
+  }
+  return true;
+}
+
 }  // namespace brigade::planning
