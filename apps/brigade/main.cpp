@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   brigade::app::addMapCommand(app, action);
   brigade::app::addSimCommand(app, action);
   brigade::app::addBenchCommand(app, action);
+  brigade::app::addPlanCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,19 +9,18 @@
 namespace brigade::map {
 
 NavGrid::NavGrid(GridGeometry geometry, std::vector<std::uint8_t> obstacle, const NavGridParams& params)
-    : geometry_(geometry), params_(params), obstacle_(std::move(obstacle)) {
+    : geometry_(geometry), params_(params), obstacle_(obstacle.begin(), obstacle.end()) {
   if (obstacle_.size() != geometry_.cellCount()) throw Error("navigation grid: mask and geometry differ in size");
   std::vector<float> f(obstacle_.size());
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = obstacle_[i] ? 0.0f : std::numeric_limits<float>::infinity();
   squaredDistanceTransform(f, geometry_.size);
   clearance_.resize(f.size());
-  const float res = static_cast<float>(geometry_.resolution);
-  for (std::size_t i = 0; i < f.size(); ++i) clearance_[i] = std::sqrt(f[i]) * res;
+  for (std::size_t i = 0; i < f.size(); ++i) clearance_[i] = std::sqrt(f[i]);
   blocked_ = obstacle_;
   if (params_.inflation_m > 0) {
     // A hair of slack so that "one cell of inflation" (inflation = resolution) blocks the face neighbours.
-    const float limit = static_cast<float>(params_.inflation_m) + 1e-4f * res;
-    for (std::size_t i = 0; i < f.size(); ++i) blocked_[i] = blocked_[i] || clearance_[i] <= limit;
+    inflation_cells_ = static_cast<float>(params_.inflation_m / geometry_.resolution) + 1e-4f;
+    for (std::size_t i = 0; i < f.size(); ++i) blocked_[i] = blocked_[i] || clearance_[i] <= inflation_cells_;
   }
 }
 

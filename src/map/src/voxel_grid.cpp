@@ -92,3 +92,30 @@ OccupancyGrid2D sliceBetween(const VoxelGrid& grid, double z_min, double z_max) 
 }
 
 }  // namespace brigade::map
+
+namespace brigade::map {
+
+VoxelGrid resampleVoxelGrid(const VoxelGrid& grid, double resolution) {
+  const auto& fine = grid.geometry();
+  const double ratio = resolution / fine.resolution;
+  const int k = static_cast<int>(std::lround(ratio));
+  if (k < 1 || std::abs(ratio - k) > 1e-6)
+    throw Error(fmt::format("cannot resample a {} m grid to {} m: the new resolution must be a whole multiple", fine.resolution, resolution));
+  if (k == 1) return grid;
+  GridGeometry coarse;
+  coarse.origin = fine.origin;
+  coarse.resolution = resolution;
+  coarse.size = (fine.size.array() + k - 1) / k;
+  VoxelGrid out(coarse, CellState::Unknown);
+  for (int z = 0; z < fine.size.z(); ++z)
+    for (int y = 0; y < fine.size.y(); ++y)
+      for (int x = 0; x < fine.size.x(); ++x) {
+        const CellState s = grid.at({x, y, z});
+        if (s == CellState::Unknown) continue;
+        const Eigen::Vector3i c(x / k, y / k, z / k);
+        if (static_cast<int>(s) > static_cast<int>(out.at(c))) out.set(c, s);
+      }
+  return out;
+}
+
+}  // namespace brigade::map

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -17,7 +18,8 @@ constexpr std::uint32_t kNoParent = 0xffffffffu;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 CellMask maskOf(const map::NavGrid& grid, bool obstacles_only) {
-  return {obstacles_only ? grid.obstacleMask().data() : grid.blockedMask().data(), grid.geometry().size};
+  return {obstacles_only ? grid.obstacleMask().data() : grid.blockedMask().data(), grid.geometry().size,
+          grid.clearanceCells().data(), obstacles_only ? 0.0f : grid.inflationCells()};
 }
 
 bool visibleOn(const CellMask& mask, bool corners, const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
@@ -57,15 +59,23 @@ LazyThetaStar::LazyThetaStar(const map::NavGrid& grid, LazyThetaStarParams param
         move_sides_.push_back(sides);
       }
   const std::size_t n = nodes_.cellCount();
-  g_.assign(n, kInf);
-  parent_.assign(n, kNoParent);
-  mark_.assign(n, 0);
+  nodes_state_.assign(n, Node{kInf, kNoParent, 0});
+  const auto& gs = grid.geometry().size;
+  auto offset = [&](const Eigen::Vector3i& d) { return (static_cast<std::int64_t>(d.z()) * gs.y() + d.y()) * gs.x() + d.x(); };
+  for (std::size_t m = 0; m < moves_.size(); ++m) {
+    move_length_.push_back(moves_[m].cast<double>().norm());
+    move_offset_.push_back(offset(moves_[m]));
+    std::vector<std::int64_t> sides;
+    for (const auto& sd : move_sides_[m]) sides.push_back(offset(sd));
+    side_offsets_.push_back(sides);
+  }
   if (params_.cost_weight > 0) {
     const std::size_t cells = grid.geometry().cellCount();
     cell_cost_.resize(cells);
-    const auto& d = grid.clearances();
+    const auto& d = grid.clearanceCells();
+    const double res = grid.geometry().resolution;
     for (std::size_t i = 0; i < cells; ++i)
-      cell_cost_[i] = static_cast<float>(std::exp(-params_.cost_decay_per_m * std::max(0.0, static_cast<double>(d[i]) - params_.cost_radius_m)));
+      cell_cost_[i] = static_cast<float>(std::exp(-params_.cost_decay_per_m * std::max(0.0, d[i] * res - params_.cost_radius_m)));
   }
 }
 
@@ -99,16 +109,14 @@ bool LazyThetaStar::moveAllowed(const Eigen::Vector3i& from, std::size_t m) cons
   return true;
 }
 
-double LazyThetaStar::distance(std::uint32_t a, std::uint32_t b) const { return (cellOf(a) - cellOf(b)).cast<double>().norm(); }
-
-double LazyThetaStar::linkCost(std::uint32_t from, std::uint32_t to, bool& clear) {
-  const double length = distance(from, to);
+double LazyThetaStar::linkCost(const Eigen::Vector3i& from, const Eigen::Vector3i& to, bool& clear) const {
+  const double length = (to - from).cast<double>().norm();
   if (params_.cost_weight <= 0) {
     clear = true;
     return length;
   }
   double mean = 0;
-  clear = walkOn(maskOf(*grid_, false), corners_, cellOf(from), cellOf(to), [&](std::size_t i, double fraction) { mean += cell_cost_[i] * fraction; });
+  clear = walkOn(maskOf(*grid_, false), corners_, from, to, [&](std::size_t i, double fraction) { mean += cell_cost_[i] * fraction; });
   return length * (1.0 + params_.cost_weight * mean);
 }
 
@@ -128,7 +136,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   if (!vertexUsable(start, true)) return failed(fmt::format("start {} ({}, {}, {}) is blocked or outside the grid", what, start.x(), start.y(), start.z()));
   if (!vertexUsable(goal, true)) return failed(fmt::format("goal {} ({}, {}, {}) is blocked or outside the grid", what, goal.x(), goal.y(), goal.z()));
   if (query_ >= 0xfffffff0u) {
-    std::fill(mark_.begin(), mark_.end(), 0);
+    for (auto& n : nodes_state_) n.mark = 0;
     query_ = 0;
   }
   query_ += 2;
@@ -138,15 +146,35 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   const Eigen::Vector3d goal_d = goal.cast<double>();
   auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((c.cast<double>() - goal_d).norm()); };
   // Ties on f go to the deeper node: on open ground that walks straight to the goal.
-  auto worse = [](const Open& a, const Open& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
+  auto worse = [](const Open& a, const Open& b) { return a.key > b.key; };
+  auto bits = [](float v) {
+    std::uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
   auto push = [&](std::uint32_t i, const Eigen::Vector3i& c) {
-    heap_.push_back({g_[i] + h(c), g_[i], i});
+    const float g = nodes_state_[i].g;
+    heap_.push_back({(std::uint64_t{bits(g + h(c))} << 32) | (0xffffffffu - bits(g)), i});
     std::push_heap(heap_.begin(), heap_.end(), worse);
   };
+  const CellMask mask = maskOf(*grid_, false);
+  const Eigen::Vector3i& size = geo.size;
+  // Cells at least one away from the border: moves need no bounds checks there (centre mode).
+  auto interior = [&](const Eigen::Vector3i& c) {
+    return !corners_ && c.x() > 0 && c.y() > 0 && c.x() + 1 < size.x() && c.y() + 1 < size.y() &&
+           (size.z() == 1 || (c.z() > 0 && c.z() + 1 < size.z()));
+  };
+  auto allowedFrom = [&](const Eigen::Vector3i& c, std::size_t ci, bool inside, std::size_t m) {
+    if (!inside) return moveAllowed(c, m);
+    if (mask.blocked[ci + move_offset_[m]]) return false;
+    const auto& sides = side_offsets_[m];
+    if (sides.size() == 2) return !(mask.blocked[ci + sides[0]] && mask.blocked[ci + sides[1]]);
+    for (auto o : sides)
+      if (mask.blocked[ci + o]) return false;
+    return true;
+  };
   heap_.clear();
-  g_[s0] = 0;
-  parent_[s0] = s0;
-  mark_[s0] = query_;
+  nodes_state_[s0] = Node{0.0f, s0, query_};
   push(s0, start);
   bool unused = true;
   while (!heap_.empty()) {
@@ -154,12 +182,13 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
     const Open top = heap_.back();
     heap_.pop_back();
     const std::uint32_t s = top.index;
-    if (closed(s) || top.g != g_[s]) continue;  // stale entry
+    Node& ns = nodes_state_[s];
+    if (ns.mark == query_ + 1 || (0xffffffffu - static_cast<std::uint32_t>(top.key)) != bits(ns.g)) continue;  // closed, or stale
     const Eigen::Vector3i cs = cellOf(s);
+    const bool inside = interior(cs);
     // SetVertex: keep the assumed parent only when it is within LoS and (lazily) visible.
-    const std::uint32_t p = parent_[s];
-    if (p != s) {
-      const Eigen::Vector3i cp = cellOf(p);
+    if (ns.parent != s) {
+      const Eigen::Vector3i cp = cellOf(ns.parent);
       bool reparent = (cp - cs).cast<double>().norm() > los_cells;
       if (!reparent && !cost_mode) {
         ++out.stats.los_checks;
@@ -169,58 +198,58 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
         float best = kInf;
         std::uint32_t best_parent = kNoParent;
         for (std::size_t m = 0; m < moves_.size(); ++m) {
-          if (!moveAllowed(cs, m)) continue;
-          const auto n = static_cast<std::uint32_t>(geo.indexOf(cs + moves_[m]));
+          if (!allowedFrom(cs, s, inside, m)) continue;
+          const Eigen::Vector3i cn = cs + moves_[m];
+          const auto n = static_cast<std::uint32_t>(geo.indexOf(cn));
           if (!closed(n)) continue;
-          const float g = g_[n] + static_cast<float>(linkCost(n, s, unused));
+          const float g = nodes_state_[n].g + static_cast<float>(cost_mode ? linkCost(cn, cs, unused) : move_length_[m]);
           if (g < best) best = g, best_parent = n;
         }
-        g_[s] = best;
-        parent_[s] = best_parent;
+        ns.g = best;
+        ns.parent = best_parent;
       }
     }
     if (s == sg) {
-      for (std::uint32_t i = sg;; i = parent_[i]) {
+      for (std::uint32_t i = sg;; i = nodes_state_[i].parent) {
         out.cells.push_back(cellOf(i));
         if (i == s0) break;
       }
       std::reverse(out.cells.begin(), out.cells.end());
       out.found = true;
-      out.cost_cells = g_[sg];
+      out.cost_cells = ns.g;
       out.length_cells = pathLengthCells(out.cells);
       out.stats.ms = clock.seconds() * 1e3;
       return out;
     }
-    mark_[s] = query_ + 1;
+    ns.mark = query_ + 1;
     if (++out.stats.expanded_nodes > params_.max_expansions)
       return failed(fmt::format("no path within {} expansions (max_expansions)", params_.max_expansions));
-    const std::uint32_t ps = parent_[s];
+    const std::uint32_t ps = ns.parent;
     const Eigen::Vector3i cps = cellOf(ps);
+    const float g_s = ns.g, g_ps = nodes_state_[ps].g;
     for (std::size_t m = 0; m < moves_.size(); ++m) {
-      if (!moveAllowed(cs, m)) continue;
+      if (!allowedFrom(cs, s, inside, m)) continue;
       const Eigen::Vector3i cn = cs + moves_[m];
-      const auto n = static_cast<std::uint32_t>(geo.indexOf(cn));
-      if (closed(n)) continue;
-      if (!seen(n)) {
-        g_[n] = kInf;
-        parent_[n] = kNoParent;
-        mark_[n] = query_;
-      }
+      // (move_offset_ is in cells; corner vertices index the larger grid of points)
+      const std::uint32_t ni = corners_ ? static_cast<std::uint32_t>(geo.indexOf(cn)) : static_cast<std::uint32_t>(static_cast<std::int64_t>(s) + move_offset_[m]);
+      Node& nn = nodes_state_[ni];
+      if (nn.mark == query_ + 1) continue;
+      if (nn.mark != query_) nn = Node{kInf, kNoParent, query_};
       // UpdateVertex/ComputeCost: path 2 through the parent of s when within LoS (and, in the
       // cost-aware mode, visible); path 1 through s otherwise.
       float g = kInf;
       std::uint32_t parent = s;
       if (ps != s && (cps - cn).cast<double>().norm() <= los_cells) {
         bool clear = true;
-        const double c = linkCost(ps, n, clear);
+        const double c = linkCost(cps, cn, clear);
         if (cost_mode) ++out.stats.los_checks;
-        if (clear) g = g_[ps] + static_cast<float>(c), parent = ps;
+        if (clear) g = g_ps + static_cast<float>(c), parent = ps;
       }
-      if (parent == s) g = g_[s] + static_cast<float>(linkCost(s, n, unused));
-      if (g < g_[n]) {
-        g_[n] = g;
-        parent_[n] = parent;
-        push(n, cn);
+      if (parent == s) g = g_s + static_cast<float>(cost_mode ? linkCost(cs, cn, unused) : move_length_[m]);
+      if (g < nn.g) {
+        nn.g = g;
+        nn.parent = parent;
+        push(ni, cn);
       }
     }
   }
@@ -245,10 +274,11 @@ bool pathIsValid(const GridPath& path, const map::NavGrid& grid, bool use_obstac
 double pathMinClearance(const GridPath& path, const map::NavGrid& grid) {
   const CellMask mask = maskOf(grid, true);
   double best = std::numeric_limits<double>::infinity();
-  const auto& d = grid.clearances();
+  const auto& d = grid.clearanceCells();
+  const double res = grid.geometry().resolution;
   const auto& cells = path.cells;
   for (std::size_t i = 1; i < cells.size(); ++i)
-    walkOn(mask, path.corners, cells[i - 1], cells[i], [&](std::size_t c, double) { best = std::min(best, static_cast<double>(d[c])); });
+    walkOn(mask, path.corners, cells[i - 1], cells[i], [&](std::size_t c, double) { best = std::min(best, d[c] * res); });
   if (cells.size() == 1 && !path.corners) best = grid.clearance(cells[0]);
   return best;
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "brigade/core/huge_page_allocator.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/map/voxel_grid.hpp"
 
@@ -23,6 +24,8 @@ struct NavGridParams {
 
 class NavGrid {
  public:
+  template <class T>
+  using Array = std::vector<T, HugePageAllocator<T>>;  ///< planners read these at random
   NavGrid() = default;
   /// From an obstacle mask laid out as `geometry` indexes it.
   NavGrid(GridGeometry geometry, std::vector<std::uint8_t> obstacle, const NavGridParams& params);
@@ -35,18 +38,22 @@ class NavGrid {
   bool obstacle(const Eigen::Vector3i& c) const { return !geometry_.contains(c) || obstacle_[geometry_.indexOf(c)]; }
   /// Metres from the cell centre to the nearest obstacle centre (+inf without obstacles).
   float clearance(const Eigen::Vector3i& c) const {
-    return geometry_.contains(c) ? clearance_[geometry_.indexOf(c)] : 0.0f;
+    return geometry_.contains(c) ? clearance_[geometry_.indexOf(c)] * static_cast<float>(geometry_.resolution) : 0.0f;
   }
-  const std::vector<std::uint8_t>& blockedMask() const { return blocked_; }
-  const std::vector<std::uint8_t>& obstacleMask() const { return obstacle_; }
-  const std::vector<float>& clearances() const { return clearance_; }
+  const Array<std::uint8_t>& blockedMask() const { return blocked_; }
+  const Array<std::uint8_t>& obstacleMask() const { return obstacle_; }
+  /// Clearance of every cell in cells (multiply by the resolution for metres).
+  const Array<float>& clearanceCells() const { return clearance_; }
+  /// The inflation in cells: clearance at or below it is blocked.
+  float inflationCells() const { return inflation_cells_; }
   std::size_t blockedCount() const;
 
  private:
   GridGeometry geometry_;
   NavGridParams params_;
-  std::vector<std::uint8_t> obstacle_, blocked_;
-  std::vector<float> clearance_;
+  Array<std::uint8_t> obstacle_, blocked_;
+  Array<float> clearance_;  ///< cells
+  float inflation_cells_ = 0.0f;
 };
 
 /// A 3D (or, for a slice, 2D) navigation grid from a three-state voxel grid.

@@ -38,6 +38,10 @@ class VoxelGrid {
 /// known leaf, grown by `padding` metres on each side. Occupied wins where leaves overlap.
 VoxelGrid voxelGridFromOctomap(const io::OctomapLeaves& leaves, double padding = 0.0);
 
+/// The same space at a coarser `resolution` (a multiple of the grid's): a coarse cell is occupied
+/// when any fine cell in it is, free when none is occupied and one is free, unknown otherwise.
+VoxelGrid resampleVoxelGrid(const VoxelGrid& grid, double resolution);
+
 /// A 2D occupancy grid (the z size of its geometry is 1).
 using OccupancyGrid2D = VoxelGrid;
 

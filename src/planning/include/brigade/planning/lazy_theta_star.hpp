@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "brigade/core/huge_page_allocator.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/map/nav_grid.hpp"
 
@@ -74,17 +75,24 @@ class LazyThetaStar {
   bool vertexUsable(const Eigen::Vector3i& v, bool endpoint = false) const;
 
  private:
+  /// An open-list entry: f in the high 32 bits and the complement of g in the low ones, so one
+  /// integer comparison orders by f, then deeper first (positive floats order as their bits).
   struct Open {
-    float f, g;
+    std::uint64_t key;
     std::uint32_t index;
   };
-  double linkCost(std::uint32_t from, std::uint32_t to, bool& clear);
+  /// One vertex's search state, packed so that a visit touches one cache line.
+  struct Node {
+    float g;
+    std::uint32_t parent;
+    std::uint32_t mark;  ///< query_ when seen, query_ + 1 when closed
+  };
+  double linkCost(const Eigen::Vector3i& from, const Eigen::Vector3i& to, bool& clear) const;
   bool moveAllowed(const Eigen::Vector3i& from, std::size_t move) const;
   bool visible(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const;
-  double distance(std::uint32_t a, std::uint32_t b) const;
   Eigen::Vector3i cellOf(std::uint32_t i) const;
-  bool seen(std::uint32_t i) const { return mark_[i] >= query_; }
-  bool closed(std::uint32_t i) const { return mark_[i] == query_ + 1; }
+  bool seen(std::uint32_t i) const { return nodes_state_[i].mark >= query_; }
+  bool closed(std::uint32_t i) const { return nodes_state_[i].mark == query_ + 1; }
 
   const map::NavGrid* grid_;
   LazyThetaStarParams params_;
@@ -93,10 +101,11 @@ class LazyThetaStar {
   Eigen::Vector3i goal_ = Eigen::Vector3i::Zero();  ///< the grid of vertices: the cells, or the (n+1) x (m+1) grid points
   std::vector<Eigen::Vector3i> moves_;
   std::vector<std::vector<Eigen::Vector3i>> move_sides_;  ///< cells each move must not squeeze between
+  std::vector<double> move_length_;
+  std::vector<std::int64_t> move_offset_;                 ///< index offset of each move
+  std::vector<std::vector<std::int64_t>> side_offsets_;   ///< index offsets of its side cells
   std::vector<float> cell_cost_;   ///< c(d) per cell (when C_w > 0)
-  std::vector<float> g_;
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> mark_;  ///< query_ when seen, query_ + 1 when closed
+  std::vector<Node, HugePageAllocator<Node>> nodes_state_;
   std::uint32_t query_ = 0;
   std::vector<Open> heap_;
   SearchStatistics* stats_ = nullptr;

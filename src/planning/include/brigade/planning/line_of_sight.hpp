@@ -10,17 +10,23 @@
 // "no corner cutting" is stricter (one blocked side cell already forbids a diagonal step), so our
 // paths may be shorter than its octile optimum around corners.
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 
 #include <Eigen/Core>
 
 namespace brigade::planning {
 
-/// A blocked mask with its grid size (x fastest). Outside counts as blocked.
+/// A blocked mask with its grid size (x fastest). Outside counts as blocked. With `clearance`
+/// (distance to the nearest obstacle, in cells) a walk far from obstacles skips ahead: every cell
+/// within clearance - blocked_within - 2 of the current one is free, and so are its neighbours.
 struct CellMask {
   const std::uint8_t* blocked = nullptr;
   Eigen::Vector3i size = Eigen::Vector3i::Zero();
+  const float* clearance = nullptr;  ///< cells, or null
+  float blocked_within = 0.0f;       ///< cells: clearance at or below this is blocked (the inflation)
   bool contains(const Eigen::Vector3i& c) const {
     return c.x() >= 0 && c.y() >= 0 && c.z() >= 0 && c.x() < size.x() && c.y() < size.y() && c.z() < size.z();
   }
@@ -33,54 +39,84 @@ struct CellMask {
 /// Walks the segment from the centre of `a` to the centre of `b`, calling `visit(cell_index,
 /// fraction)` for each cell it runs through with the fraction of the segment inside it. Returns
 /// false (stopping early) when the corner rule above blocks it.
-template <class Visit>
+template <bool kSkipFreeSpace = false, class Visit>
 bool walkSegment(const CellMask& mask, const Eigen::Vector3i& a, const Eigen::Vector3i& b, Visit&& visit) {
-  if (mask.isBlocked(a)) return false;
+  // Both ends inside the grid means every cell passed (and every side cell tested) lies in the
+  // box they span: no bounds checks below.
+  if (mask.isBlocked(a) || mask.isBlocked(b)) return false;
   const Eigen::Vector3i d = b - a;
   const Eigen::Vector3i n = d.cwiseAbs();
-  const Eigen::Vector3i step(d.x() > 0 ? 1 : -1, d.y() > 0 ? 1 : -1, d.z() > 0 ? 1 : -1);
-  Eigen::Vector3i c = a, k = Eigen::Vector3i::Zero();
-  // The k-th crossing on axis i happens at t = (2k + 1) / (2 n_i); fractions compared exactly.
+  const std::int64_t stride[3] = {1, mask.size.x(), static_cast<std::int64_t>(mask.size.x()) * mask.size.y()};
+  std::int64_t move[3];
+  for (int i = 0; i < 3; ++i) move[i] = d[i] >= 0 ? stride[i] : -stride[i];
+  // The k-th crossing on axis i happens at t = (2k + 1) / (2 n_i), in units of 1 / total: exact.
   const std::int64_t total = 2LL * std::max(1, n.x()) * std::max(1, n.y()) * std::max(1, n.z());
-  auto crossingTime = [&](int i) -> std::int64_t {  // in units of 1 / total
-    return (2LL * k[i] + 1) * (total / (2LL * n[i]));
-  };
-  std::int64_t t_prev = 0;
-  while (k.x() < n.x() || k.y() < n.y() || k.z() < n.z()) {
-    std::int64_t t = total;
-    for (int i = 0; i < 3; ++i)
-      if (k[i] < n[i]) t = std::min(t, crossingTime(i));
-    int axes[3], m = 0;
-    for (int i = 0; i < 3; ++i)
-      if (k[i] < n[i] && crossingTime(i) == t) axes[m++] = i;
-    visit(mask.indexOf(c), static_cast<double>(t - t_prev) / static_cast<double>(total));
-    t_prev = t;
-    if (m == 2) {
-      Eigen::Vector3i s0 = c, s1 = c;
-      s0[axes[0]] += step[axes[0]];
-      s1[axes[1]] += step[axes[1]];
-      if (mask.isBlocked(s0) && mask.isBlocked(s1)) return false;  // squeezing between diagonal cells
-    } else if (m == 3) {
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          Eigen::Vector3i s = c;
-          s[i] += step[i];
-          if (j != i) s[j] += step[j];
-          if (mask.isBlocked(s)) return false;  // through a vertex: all six neighbours must be free
-        }
-    }
-    for (int q = 0; q < m; ++q) {
-      c[axes[q]] += step[axes[q]];
-      ++k[axes[q]];
-    }
-    if (mask.isBlocked(c)) return false;
+  constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+  std::int64_t u[3], next[3];
+  int left[3];
+  for (int i = 0; i < 3; ++i) {
+    u[i] = n[i] ? total / (2LL * n[i]) : 0;
+    next[i] = n[i] ? u[i] : kNever;
+    left[i] = n[i];
   }
-  visit(mask.indexOf(c), static_cast<double>(total - t_prev) / static_cast<double>(total));
+  const std::int64_t start_index = static_cast<std::int64_t>(mask.indexOf(a));
+  std::int64_t idx = start_index;
+  std::int64_t t_prev = 0;
+  [[maybe_unused]] const int steps_total = n.x() + n.y() + n.z();
+  [[maybe_unused]] int since_check = 4;
+  while (left[0] + left[1] + left[2] > 0) {
+    if constexpr (kSkipFreeSpace) {
+      // Far from obstacles: jump over the next `m` face crossings at once (each moves the cell by
+      // one along an axis, so the cells passed stay within m of this one).
+      if (mask.clearance && ++since_check >= 4) {
+        since_check = 0;
+        const float room = mask.clearance[idx] - mask.blocked_within - 2.0f;
+        const int m = room > 4.0f ? static_cast<int>(room) - 3 : 0;  // minus 3: ties on three axes
+        if (m > 0) {
+          const std::int64_t jump = t_prev + (total * m) / steps_total;
+          if (jump >= total) return true;  // the rest of the segment is in free space
+          idx = start_index;
+          for (int i = 0; i < 3; ++i) {
+            if (n[i] == 0) continue;
+            // Crossings of axis i before `jump`: k with (2k + 1) u < jump.
+            const std::int64_t before = jump > u[i] ? (jump - u[i] + 2 * u[i] - 1) / (2 * u[i]) : 0;
+            const int k = static_cast<int>(std::min<std::int64_t>(before, n[i]));
+            idx += move[i] * k;
+            left[i] = n[i] - k;
+            next[i] = left[i] > 0 ? (2LL * k + 1) * u[i] : kNever;
+          }
+          t_prev = jump;
+          since_check = 4;  // look again right away
+          continue;
+        }
+      }
+    }
+    const std::int64_t t = std::min(next[0], std::min(next[1], next[2]));
+    const bool cx = next[0] == t, cy = next[1] == t, cz = next[2] == t;
+    visit(static_cast<std::size_t>(idx), static_cast<double>(t - t_prev) / static_cast<double>(total));
+    t_prev = t;
+    const int ties = cx + cy + cz;
+    if (ties == 2) {
+      // Through an edge (a 2D corner): squeezing between the two diagonal side cells is a wall.
+      const std::int64_t s0 = cx ? move[0] : move[1], s1 = cz ? move[2] : move[1];
+      if (mask.blocked[idx + s0] && mask.blocked[idx + s1]) return false;
+    } else if (ties == 3) {
+      // Through a vertex: all six neighbours around it must be free.
+      const std::int64_t mx = move[0], my = move[1], mz = move[2];
+      for (std::int64_t o : {mx, my, mz, mx + my, mx + mz, my + mz})
+        if (mask.blocked[idx + o]) return false;
+    }
+    if (cx) idx += move[0], next[0] = --left[0] > 0 ? next[0] + 2 * u[0] : kNever;
+    if (cy) idx += move[1], next[1] = --left[1] > 0 ? next[1] + 2 * u[1] : kNever;
+    if (cz) idx += move[2], next[2] = --left[2] > 0 ? next[2] + 2 * u[2] : kNever;
+    if (mask.blocked[idx]) return false;
+  }
+  visit(static_cast<std::size_t>(idx), static_cast<double>(total - t_prev) / static_cast<double>(total));
   return true;
 }
 
 inline bool lineOfSight(const CellMask& mask, const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-  return walkSegment(mask, a, b, [](std::size_t, double) {});
+  return walkSegment<true>(mask, a, b, [](std::size_t, double) {});
 }
 
 /// The same rule for a 2D segment between grid points (cell corners: point (x, y) is the corner

@@ -1,0 +1,77 @@
+#include "brigade/planning/global_planner.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace brigade::planning {
+
+namespace {
+LazyThetaStarParams onCentres(LazyThetaStarParams p) {
+  p.vertices = "centres";  // world paths join cell centres
+  return p;
+}
+}  // namespace
+
+GlobalPlanner::GlobalPlanner(const map::NavGrid& grid, GlobalPlannerParams params)
+    : grid_(&grid), params_(params), search_(grid, onCentres(params.search)) {}
+
+bool GlobalPlanner::snap(const Eigen::Vector3d& p, Eigen::Vector3i& cell, bool& moved) const {
+  const auto& geo = grid_->geometry();
+  Eigen::Vector3d q = p;
+  if (grid_->is2D()) q.z() = geo.origin.z() + 0.5 * geo.resolution;
+  const Eigen::Vector3i c = geo.cellOf(q);
+  moved = false;
+  if (geo.contains(c) && !grid_->blocked(c)) {
+    cell = c;
+    return true;
+  }
+  const int r = static_cast<int>(std::ceil(params_.snap_radius_m / geo.resolution));
+  const int rz = grid_->is2D() ? 0 : r;
+  double best = std::numeric_limits<double>::infinity();
+  for (int dz = -rz; dz <= rz; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+        if (!geo.contains(n) || grid_->blocked(n)) continue;
+        const double d = (geo.centerOf(n) - q).norm();
+        // Ties go to the lowest index, so the choice does not depend on loop details.
+        if (d <= params_.snap_radius_m && d < best) best = d, cell = n;
+      }
+  moved = std::isfinite(best);
+  return moved;
+}
+
+PlannedPath GlobalPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  PlannedPath out;
+  const auto& geo = grid_->geometry();
+  Eigen::Vector3i s, g;
+  auto describe = [](const Eigen::Vector3d& p) { return fmt::format("({:.2f}, {:.2f}, {:.2f})", p.x(), p.y(), p.z()); };
+  if (!snap(from, s, out.start_snapped)) {
+    out.failure = fmt::format("start {} is {} and no free cell lies within {} m", describe(from),
+                              geo.contains(from) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
+    return out;
+  }
+  if (!snap(to, g, out.goal_snapped)) {
+    out.failure = fmt::format("goal {} is {} and no free cell lies within {} m", describe(to),
+                              geo.contains(to) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
+    return out;
+  }
+  out.grid_path = search_.plan(s, g);
+  out.stats = out.grid_path.stats;
+  if (!out.grid_path.found) {
+    out.failure = out.grid_path.failure;
+    return out;
+  }
+  out.found = true;
+  out.points = pathPoints(out.grid_path, geo);
+  if (grid_->is2D())
+    for (auto& p : out.points) p.z() = from.z();
+  out.start = out.points.front();
+  out.goal = out.points.back();
+  out.length_m = out.grid_path.length_cells * geo.resolution;
+  out.min_clearance_m = pathMinClearance(out.grid_path, *grid_);
+  return out;
+}
+
+}  // namespace brigade::planning
