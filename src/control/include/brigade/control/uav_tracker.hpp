@@ -1,0 +1,61 @@
+#pragma once
+// The UAV path tracker (the paper's): a saturated proportional controller per axis towards a
+// carrot on the path, with a trapezoidal speed profile (acceleration-limited changes of the
+// commanded velocity, slowing down to stop at the goal) and yaw alignment with the direction of
+// travel or a requested heading. Commands are world-frame velocities for the DJI interface.
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "brigade/control/path_geometry.hpp"
+#include "brigade/control/pure_pursuit.hpp"
+#include "brigade/core/angles.hpp"
+#include "brigade/core/params.hpp"
+#include "brigade/msgs/navigation.hpp"
+
+namespace brigade::control {
+
+struct UavTrackerParams {
+  double lookahead_m = 1.5;
+  double gain_1_s = 1.0;             ///< proportional gain per axis [1/s]
+  double max_horizontal_m_s = 2.0;
+  double max_vertical_m_s = 1.0;
+  double max_acceleration_m_s2 = 1.5;
+  double max_yaw_rate_rad_s = 0.8;
+  double yaw_gain = 1.5;
+  double goal_tolerance_m = 0.3;
+  bool face_travel = true;  ///< turn the nose along the path (else hold the requested heading)
+  void visit(ParamVisitor& v) {
+    v.value("lookahead_m", lookahead_m, "carrot distance along the path [m]", positive<double>());
+    v.value("gain_1_s", gain_1_s, "proportional gain per axis [1/s]", positive<double>());
+    v.value("max_horizontal_m_s", max_horizontal_m_s, "horizontal speed limit per axis [m/s]", positive<double>());
+    v.value("max_vertical_m_s", max_vertical_m_s, "vertical speed limit [m/s]", positive<double>());
+    v.value("max_acceleration_m_s2", max_acceleration_m_s2, "trapezoidal profile acceleration [m/s^2]", positive<double>());
+    v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
+    v.value("yaw_gain", yaw_gain, "yaw rate per radian of heading error [1/s]", positive<double>());
+    v.value("goal_tolerance_m", goal_tolerance_m, "distance at which the goal is reached [m]", positive<double>());
+    v.value("face_travel", face_travel, "point the nose along the path");
+  }
+};
+
+class UavTracker {
+ public:
+  explicit UavTracker(UavTrackerParams params = {}) : params_(params) {}
+  /// A new path in the world frame, and optionally the heading to hold (or reach at the goal).
+  void setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading = std::nullopt);
+  /// The world-frame velocity command for the current pose; `dt` is the time since the last call
+  /// (for the acceleration limit).
+  TrackerOutput compute(const Pose3& pose, double dt, Time stamp);
+  const UavTrackerParams& params() const { return params_; }
+
+ private:
+  UavTrackerParams params_;
+  std::vector<Eigen::Vector3d> path_;
+  std::optional<double> heading_;
+  std::size_t progress_ = 0;
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace brigade::control
