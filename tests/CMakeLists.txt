@@ -58,6 +58,29 @@ brigade_cli_test(sim_missing_scenario EXIT 105 MATCH "does not exist" ARGS sim -
 brigade_cli_test(sim_bad_scenario EXIT 1 MATCH "arena.yaml: line 9: key 'bounds_min': unknown key"
                  ARGS sim --scenario ${S}/arena.yaml --seconds 1)
 
+# Planning on the real arena map and the Moving AI benchmarks.
+set(ARENA_BT maps/mbzirc_challenge3.bt)
+brigade_cli_test(plan_arena_plain EXIT 0 REQUIRES ${ARENA_BT} MATCH "\"found\": true"
+                 ARGS plan --map ${D}/${ARENA_BT} --from -20,-10,3 --to 25,15,12 --json)
+brigade_cli_test(plan_arena_ugv_2d EXIT 0 REQUIRES ${ARENA_BT} MATCH "\"found\": true"
+                 ARGS plan --map ${D}/${ARENA_BT} --dim 2 --from -3,-4 --to -6,3 --inflation 0.4 --cw 0.15 --los 1.5 --json)
+brigade_cli_test(plan_arena_sealed_goal EXIT 4 REQUIRES ${ARENA_BT} MATCH "lies in a free region the start .* cannot reach"
+                 ARGS plan --map ${D}/${ARENA_BT} --from -20,-10,3 --to 5,5,3)
+brigade_cli_test(plan_bad_point EXIT 1 MATCH "--from: 'a' is not a number"
+                 ARGS plan --map ${S}/default.yaml --from 1,a --to 1,2,3)
+brigade_cli_test(plan_2d_point_in_3d EXIT 1 MATCH "a 3D plan needs x,y,z"
+                 ARGS plan --map ${S}/default.yaml --from 1,2 --to 1,2,3)
+brigade_cli_test(bench_planner_arena_map EXIT 0 REQUIRES planning/movingai2d/arena.map.scen MATCH "\"invalid\": 0,"
+                 ARGS bench planner --scen ${D}/planning/movingai2d/arena.map.scen --json)
+brigade_cli_test(bench_planner_anya EXIT 0 REQUIRES planning/anyangle/AR0500SR.map.scen MATCH "\"mean_ratio_to_anya\": 1\\.00"
+                 ARGS bench planner --scen ${D}/planning/anyangle/AR0500SR.map.scen --anya ${D}/planning/anyangle/anya_AR0500SR_result.csv --json)
+brigade_cli_test(bench_planner3d_simple EXIT 0 REQUIRES planning/movingai3d/Simple.3dmap.3dscen MATCH "\"invalid\": 0,"
+                 ARGS bench planner3d --scen ${D}/planning/movingai3d/Simple.3dmap.3dscen --limit 100 --json)
+brigade_cli_test(bench_planner_bad_scen EXIT 1 MATCH "expected a file ending in '.scen'"
+                 ARGS bench planner --scen ${S}/default.yaml)
+add_test(NAME bench_planner_arena_table COMMAND brigade bench planner-arena --json)
+set_tests_properties(bench_planner_arena_table PROPERTIES LABELS bench)
+
 # The simulator's speed figure (issue: realtime_factor >= 10 with the full team): a benchmark, not
 # a timed test, so it only prints.
 add_test(NAME bench_sim_default COMMAND brigade sim --scenario ${S}/default.yaml --seconds 120 --json)

@@ -1,5 +1,7 @@
 // brigade bench: the planner benchmarks (Moving AI 2D and 3D, any-angle oracles, the arena).
 #include <cmath>
+#include <filesystem>
+#include <tuple>
 #include <iostream>
 #include <map>
 
@@ -7,6 +9,8 @@
 
 #include "brigade/core/error.hpp"
 #include "brigade/io/movingai.hpp"
+#include "brigade/io/octomap_io.hpp"
+#include "brigade/planning/global_planner.hpp"
 #include "brigade/planning/lazy_theta_star.hpp"
 #include "commands.hpp"
 
@@ -113,6 +117,77 @@ void addBenchCommand(CLI::App& app, Action& action) {
                                  o2->anya.empty() ? "" : fmt::format(", / any-angle optimum {:.4f} (max {:.4f})", j["mean_ratio_to_anya"].get<double>(), anya_max),
                                  j["mean_ms"].get<double>(), j["mean_expanded"].get<double>());
       return t.invalid == 0 ? 0 : 3;
+    };
+  });
+
+  struct OptionsArena {
+    std::string map = std::string(BRIGADE_SHARED_DATA) + "/maps/mbzirc_challenge3.bt";
+    bool json = false;
+  };
+  auto oa = std::make_shared<OptionsArena>();
+  auto* arena = bench->add_subcommand("planner-arena",
+                                      "The paper's analysis on the arena: C_w x LoS for the UGV entering the building (2D) and a UAV "
+                                      "rounding the tower (3D), and the speed query");
+  arena->add_option("--map", oa->map, "the arena OctoMap (default: ../shared/data/maps/mbzirc_challenge3.bt)");
+  arena->add_flag("--json", oa->json, "print the result as JSON");
+  arena->callback([oa, &action] {
+    action = [oa] {
+      if (!std::filesystem::exists(oa->map)) throw FileError(oa->map, "cannot open (the arena map comes with ../shared/data)");
+      const auto voxels = map::voxelGridFromOctomap(io::readOctomap(oa->map));
+      const auto grid3 = map::navGridFromVoxels(voxels, map::NavGridParams{.inflation_m = 0.2, .unknown_is_obstacle = false});
+      const auto grid2 = map::navGridFromVoxels(map::sliceBetween(voxels, 0.2, 1.0), map::NavGridParams{.inflation_m = 0.4, .unknown_is_obstacle = false});
+      struct Query {
+        const char* name;
+        const map::NavGrid* grid;
+        Eigen::Vector3d from, to;
+      };
+      const Query queries[] = {{"ugv_enters_building_2d", &grid2, {-3.0, -4.0, 0.0}, {-6.0, 3.0, 0.0}},
+                               {"uav_rounds_tower_3d", &grid3, {-3.0, -3.0, 8.0}, {14.0, 14.0, 8.0}}};
+      const double inf = std::numeric_limits<double>::infinity();
+      nlohmann::json tables = nlohmann::json::object();
+      for (const auto& q : queries) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (double cw : {0.0, 0.15, 0.3, 0.5, 1.0})
+          for (double los : {1.0, 1.5, 2.0, 3.0, 4.0, inf}) {
+            planning::GlobalPlannerParams p;
+            p.search.cost_weight = cw;
+            p.search.max_los_m = los;
+            p.search.cost_radius_m = q.grid->params().inflation_m;
+            planning::GlobalPlanner arena_planner(*q.grid, p);
+            const auto r = arena_planner.plan(q.from, q.to);
+            rows.push_back({{"cw", cw},
+                            {"los_m", std::isfinite(los) ? nlohmann::json(los) : nlohmann::json("inf")},
+                            {"found", r.found},
+                            {"expanded_nodes", r.stats.expanded_nodes},
+                            {"length_m", r.length_m},
+                            {"min_clearance_m", r.min_clearance_m},
+                            {"ms", r.stats.ms}});
+            if (!oa->json)
+              std::cout << fmt::format("{:24s} C_w {:4.2f} LoS {:>4s}: {:8d} expanded, {:6.2f} m, clearance {:4.2f} m, {:8.1f} ms\n", q.name, cw,
+                                       std::isfinite(los) ? fmt::format("{:.1f}", los) : "inf", r.stats.expanded_nodes, r.length_m,
+                                       r.min_clearance_m, r.stats.ms);
+          }
+        tables[q.name] = {{"from", {q.from.x(), q.from.y(), q.from.z()}}, {"to", {q.to.x(), q.to.y(), q.to.z()}}, {"rows", rows}};
+      }
+      // The speed query, beside the paper's planners (UPO: 90 ms / 73,807 / 52.67 m plain,
+      // 2.2 s / 415,951 / 55.11 m cost-aware).
+      nlohmann::json speed = nlohmann::json::object();
+      for (const auto& [name, cw, los] : {std::tuple{"plain", 0.0, inf}, std::tuple{"safety_cw0.3_los2", 0.3, 2.0}}) {
+        planning::GlobalPlannerParams p;
+        p.search.cost_weight = cw;
+        p.search.max_los_m = los;
+        p.search.cost_radius_m = 0.2;
+        planning::GlobalPlanner speed_planner(grid3, p);
+        speed_planner.plan({-20, -10, 3}, {25, 15, 12});  // the first query builds the reachability labels
+        const auto r = speed_planner.plan({-20, -10, 3}, {25, 15, 12});
+        speed[name] = {{"found", r.found}, {"expanded_nodes", r.stats.expanded_nodes}, {"los_checks", r.stats.los_checks},
+                       {"length_m", r.length_m}, {"straight_line_m", (Eigen::Vector3d(25, 15, 12) - Eigen::Vector3d(-20, -10, 3)).norm()},
+                       {"min_clearance_m", r.min_clearance_m}, {"ms", r.stats.ms}};
+        if (!oa->json)
+          std::cout << fmt::format("speed query {:18s}: {} expanded, {:.2f} m, {:.1f} ms\n", name, r.stats.expanded_nodes, r.length_m, r.stats.ms);
+      }
+      if (oa->json) printJson({{"map", oa->map}, {"tables", tables}, {"speed", speed}});
+      return 0;
     };
   });
 

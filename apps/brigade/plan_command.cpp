@@ -41,6 +41,7 @@ void addPlanCommand(CLI::App& app, Action& action) {
     int dims = 3;
     double cw = 0.0, los = std::numeric_limits<double>::infinity(), resolution = 0.0, inflation = -1.0;
     double decay = 1.0;
+    std::string cost_evaluation = "lazy";
     std::vector<double> slice{0.2, 1.0};
     bool json = false;
   };
@@ -52,6 +53,8 @@ void addPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--cw", o->cw, "C_w, weight of the obstacle cost (0: plain Lazy Theta*)")->check(CLI::Range(0.0, 100.0));
   plan->add_option("--los", o->los, "LoS, longest parent link [m] (default: unlimited)")->check(CLI::PositiveNumber);
   plan->add_option("--decay", o->decay, "k, decay of the obstacle cost [1/m]")->check(CLI::PositiveNumber);
+  plan->add_option("--cost-evaluation", o->cost_evaluation, "C_w > 0: lazy (checked on expansion) or eager link costs")
+      ->check(CLI::IsMember({"lazy", "eager"}));
   plan->add_option("--resolution", o->resolution, "plan on a coarser grid [m] (a multiple of the map's)")->check(CLI::PositiveNumber);
   plan->add_option("--inflation", o->inflation, "robot radius obstacles grow by [m] (default: one cell)")->check(CLI::NonNegativeNumber);
   plan->add_option("--slice", o->slice, "2D: heights [m] of the floor slice (min max)")->expected(2);
@@ -70,6 +73,7 @@ void addPlanCommand(CLI::App& app, Action& action) {
       p.search.cost_weight = o->cw;
       p.search.max_los_m = o->los;
       p.search.cost_decay_per_m = o->decay;
+      p.search.cost_evaluation = o->cost_evaluation;
       p.search.cost_radius_m = grid.params().inflation_m;
       planning::GlobalPlanner planner(grid, p);
       const auto r = planner.plan(from, to);
@@ -97,7 +101,7 @@ void addPlanCommand(CLI::App& app, Action& action) {
         std::cout << fmt::format("path of {:.2f} m ({} vertices, straight line {:.2f} m), min clearance {:.2f} m; {} expansions, {} line-of-sight checks, {:.1f} ms\n",
                                  r.length_m, r.points.size(), (to - from).norm(), r.min_clearance_m, r.stats.expanded_nodes, r.stats.los_checks, r.stats.ms);
       if (!r.found) {
-        if (!o->json) std::cerr << "brigade: no path: " << r.failure << "\n";
+        if (!o->json) std::cerr << "brigade: " << r.failure << "\n";
         return 4;
       }
       return 0;

@@ -1,5 +1,5 @@
 brigade_module(control
-  SOURCES src/path_geometry.cpp src/pure_pursuit.cpp src/uav_tracker.cpp
+  SOURCES src/pure_pursuit.cpp src/uav_tracker.cpp
   PUBLIC_DEPS brigade::core brigade::msgs)
 
 brigade_test(control_test SOURCES test/tracker_test.cpp DEPS brigade::control)

@@ -1,5 +1,5 @@
 brigade_module(core
-  SOURCES src/angles.cpp src/clock.cpp src/error.cpp src/geodesy.cpp src/log.cpp src/params.cpp src/random.cpp
+  SOURCES src/angles.cpp src/clock.cpp src/error.cpp src/geodesy.cpp src/log.cpp src/params.cpp src/random.cpp src/polyline.cpp
   PUBLIC_DEPS Eigen3::Eigen yaml-cpp fmt::fmt spdlog::spdlog)
 
 brigade_test(core_test

@@ -57,6 +57,14 @@ PlannedPath GlobalPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector
                               geo.contains(to) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
     return out;
   }
+  if (params_.check_reachability) {
+    if (!reachability_) reachability_ = std::make_unique<Reachability>(*grid_);
+    if (!reachability_->connected(s, g)) {
+      out.failure = fmt::format("no path: the goal {} lies in a free region the start {} cannot reach (of {} separate regions)",
+                                describe(geo.centerOf(g)), describe(geo.centerOf(s)), reachability_->componentCount());
+      return out;
+    }
+  }
   out.grid_path = search_.plan(s, g);
   out.stats = out.grid_path.stats;
   if (!out.grid_path.found) {

@@ -141,6 +141,12 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   }
   query_ += 2;
   const bool cost_mode = params_.cost_weight > 0;
+  // Lazy costs: on cell centres, where a unit move's cost is exact from its two cells.
+  const bool lazy_cost = cost_mode && !corners_ && params_.cost_evaluation == "lazy";
+  // A unit move runs half in each of its two cells (it only touches the others at an edge or corner).
+  auto unitCost = [&](std::uint32_t a, std::uint32_t b, std::size_t m) {
+    return static_cast<float>(move_length_[m] * (1.0 + params_.cost_weight * 0.5 * (cell_cost_[a] + cell_cost_[b])));
+  };
   const double los_cells = params_.max_los_m / geo.resolution;
   const auto s0 = static_cast<std::uint32_t>(geo.indexOf(start)), sg = static_cast<std::uint32_t>(geo.indexOf(goal));
   const Eigen::Vector3d goal_d = goal.cast<double>();
@@ -194,6 +200,28 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
         ++out.stats.los_checks;
         reparent = !visible(cp, cs);
       }
+      if (!reparent && lazy_cost) {
+        // The parent link's cost was an estimate: walk it once now, for its line of sight and its
+        // exact cost, and keep it only if no closed neighbour offers a cheaper way in.
+        bool clear = true;
+        ++out.stats.los_checks;
+        const double exact = linkCost(cp, cs, clear);
+        if (!clear) {
+          reparent = true;
+        } else {
+          float best = nodes_state_[ns.parent].g + static_cast<float>(exact);
+          std::uint32_t best_parent = ns.parent;
+          for (std::size_t m = 0; m < moves_.size(); ++m) {
+            if (!allowedFrom(cs, s, inside, m)) continue;
+            const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(s) + move_offset_[m]);
+            if (!closed(n)) continue;
+            const float g = nodes_state_[n].g + unitCost(n, s, m);
+            if (g < best) best = g, best_parent = n;
+          }
+          ns.g = best;
+          ns.parent = best_parent;
+        }
+      }
       if (reparent) {
         float best = kInf;
         std::uint32_t best_parent = kNoParent;
@@ -202,7 +230,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
           const Eigen::Vector3i cn = cs + moves_[m];
           const auto n = static_cast<std::uint32_t>(geo.indexOf(cn));
           if (!closed(n)) continue;
-          const float g = nodes_state_[n].g + static_cast<float>(cost_mode ? linkCost(cn, cs, unused) : move_length_[m]);
+          const float g = nodes_state_[n].g + (lazy_cost ? unitCost(n, s, m) : static_cast<float>(cost_mode ? linkCost(cn, cs, unused) : move_length_[m]));
           if (g < best) best = g, best_parent = n;
         }
         ns.g = best;
@@ -240,12 +268,19 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
       float g = kInf;
       std::uint32_t parent = s;
       if (ps != s && (cps - cn).cast<double>().norm() <= los_cells) {
-        bool clear = true;
-        const double c = linkCost(cps, cn, clear);
-        if (cost_mode) ++out.stats.los_checks;
-        if (clear) g = g_ps + static_cast<float>(c), parent = ps;
+        if (lazy_cost) {
+          // An estimate from the end cells; checked when `n` is expanded.
+          const double length = (cps - cn).cast<double>().norm();
+          g = g_ps + static_cast<float>(length * (1.0 + params_.cost_weight * 0.5 * (cell_cost_[ps] + cell_cost_[ni])));
+          parent = ps;
+        } else {
+          bool clear = true;
+          const double c = linkCost(cps, cn, clear);
+          if (cost_mode) ++out.stats.los_checks;
+          if (clear) g = g_ps + static_cast<float>(c), parent = ps;
+        }
       }
-      if (parent == s) g = g_s + static_cast<float>(cost_mode ? linkCost(cs, cn, unused) : move_length_[m]);
+      if (parent == s) g = g_s + (lazy_cost ? unitCost(s, ni, m) : static_cast<float>(cost_mode ? linkCost(cs, cn, unused) : move_length_[m]));
       if (g < nn.g) {
         nn.g = g;
         nn.parent = parent;

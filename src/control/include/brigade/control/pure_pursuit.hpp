@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "brigade/control/path_geometry.hpp"
+#include "brigade/core/polyline.hpp"
 #include "brigade/core/angles.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/msgs/navigation.hpp"

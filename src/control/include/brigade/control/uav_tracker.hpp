@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "brigade/control/path_geometry.hpp"
+#include "brigade/core/polyline.hpp"
 #include "brigade/control/pure_pursuit.hpp"
 #include "brigade/core/angles.hpp"
 #include "brigade/core/params.hpp"

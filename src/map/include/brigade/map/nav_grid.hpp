@@ -14,7 +14,9 @@
 namespace brigade::map {
 
 struct NavGridParams {
-  double inflation_m = 0.0;          ///< cells whose centre is this close to an obstacle centre are blocked
+  /// Cells whose centre is this close to an obstacle cell's centre are blocked. Distances are
+  /// between centres, so a path keeps about inflation_m minus one cell diagonal off obstacle faces.
+  double inflation_m = 0.0;
   bool unknown_is_obstacle = false;  ///< the arena map leaves most free space unknown: free by default
   void visit(ParamVisitor& v) {
     v.value("inflation_m", inflation_m, "robot radius the obstacles grow by [m]", {.min = 0.0, .max = 20.0});

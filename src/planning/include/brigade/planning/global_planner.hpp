@@ -3,6 +3,7 @@
 // UGV) between world points. A start or goal inside an (inflated) obstacle is snapped to the
 // nearest usable cell within `snap_radius_m`, or refused with a message saying so.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,15 +11,18 @@
 
 #include "brigade/core/params.hpp"
 #include "brigade/planning/lazy_theta_star.hpp"
+#include "brigade/planning/reachability.hpp"
 
 namespace brigade::planning {
 
 struct GlobalPlannerParams {
   LazyThetaStarParams search;
   double snap_radius_m = 1.0;
+  bool check_reachability = true;  ///< label free regions once, and fail at once between separate ones
   void visit(ParamVisitor& v) {
     v.group("search", search, "Lazy Theta* parameters");
     v.value("snap_radius_m", snap_radius_m, "how far a blocked start or goal may be moved to a free cell [m]", {.min = 0.0, .max = 20.0});
+    v.value("check_reachability", check_reachability, "fail at once when start and goal lie in separate free regions");
   }
 };
 
@@ -47,6 +51,7 @@ class GlobalPlanner {
   const map::NavGrid* grid_;
   GlobalPlannerParams params_;
   LazyThetaStar search_;
+  std::unique_ptr<Reachability> reachability_;  ///< built at the first query
 };
 
 }  // namespace brigade::planning

@@ -35,6 +35,11 @@ struct LazyThetaStarParams {
   /// cell corners (Theta*'s original grid points, which any-angle benchmarks use: optimal
   /// any-angle paths bend exactly at obstacle corners).
   std::string vertices = "centres";
+  /// C_w > 0: "lazy" estimates a parent link's cost from its end cells and walks it once, when
+  /// its vertex is expanded (as Lazy Theta* does with line of sight); "eager" walks every
+  /// candidate link when it is generated (Theta*-like, several times slower, the same paths in
+  /// most queries).
+  std::string cost_evaluation = "lazy";
   void visit(ParamVisitor& v) {
     v.value("cost_weight", cost_weight, "C_w: weight of the obstacle cost", {.min = 0.0, .max = 100.0});
     v.value("max_los_m", max_los_m, "LoS: longest parent link [m] (.inf: unlimited)", positive<double>());
@@ -42,6 +47,7 @@ struct LazyThetaStarParams {
     v.value("cost_radius_m", cost_radius_m, "r: clearance at and below which the cost is 1 [m]", {.min = 0.0});
     v.value("max_expansions", max_expansions, "expansions before giving up", {.min = std::size_t{1}});
     v.choice("vertices", vertices, "path vertices at cell centres or (2D) cell corners", {"centres", "corners"});
+    v.choice("cost_evaluation", cost_evaluation, "when C_w > 0: lazy (checked on expansion) or eager link costs", {"lazy", "eager"});
   }
 };
 

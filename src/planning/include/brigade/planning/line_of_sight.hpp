@@ -72,8 +72,9 @@ bool walkSegment(const CellMask& mask, const Eigen::Vector3i& a, const Eigen::Ve
         since_check = 0;
         const float room = mask.clearance[idx] - mask.blocked_within - 2.0f;
         const int m = room > 4.0f ? static_cast<int>(room) - 3 : 0;  // minus 3: ties on three axes
-        if (m > 0) {
-          const std::int64_t jump = t_prev + (total * m) / steps_total;
+        const std::int64_t advance = m > 0 ? (total * m) / steps_total : 0;
+        if (advance > 0) {  // (short segments can round to no advance: walk them exactly)
+          const std::int64_t jump = t_prev + advance;
           if (jump >= total) return true;  // the rest of the segment is in free space
           idx = start_index;
           for (int i = 0; i < 3; ++i) {

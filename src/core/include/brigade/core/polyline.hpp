@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace brigade::control {
+namespace brigade {
 
 struct PathPosition {
   std::size_t segment = 0;  ///< index of the segment's first vertex
@@ -23,4 +23,4 @@ PathPosition closestOnPath(const std::vector<Eigen::Vector3d>& path, const Eigen
 Eigen::Vector3d pointAlong(const std::vector<Eigen::Vector3d>& path, const PathPosition& from, double distance_m);
 double pathLength(const std::vector<Eigen::Vector3d>& path);
 
-}  // namespace brigade::control
+}  // namespace brigade

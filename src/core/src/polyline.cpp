@@ -1,9 +1,9 @@
-#include "brigade/control/path_geometry.hpp"
+#include "brigade/core/polyline.hpp"
 
 #include <algorithm>
 #include <limits>
 
-namespace brigade::control {
+namespace brigade {
 
 PathPosition closestOnPath(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p, std::size_t from_segment, bool planar) {
   PathPosition best;
@@ -51,4 +51,4 @@ double pathLength(const std::vector<Eigen::Vector3d>& path) {
   return l;
 }
 
-}  // namespace brigade::control
+}  // namespace brigade

@@ -1,0 +1,100 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "brigade/planning/local_planner.hpp"
+
+namespace brigade::planning {
+namespace {
+
+/// Points on the faces of a box (as a LIDAR would return them), in the world frame.
+msgs::PointCloud boxCloud(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float step = 0.1f) {
+  msgs::PointCloud c;
+  for (float x = lo.x(); x <= hi.x(); x += step)
+    for (float y = lo.y(); y <= hi.y(); y += step)
+      for (float z = lo.z(); z <= hi.z(); z += step) {
+        const bool face = x - lo.x() < step || hi.x() - x < step || y - lo.y() < step || hi.y() - y < step;
+        if (face) c.points.emplace_back(x, y, z);
+      }
+  return c;
+}
+
+bool insideBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double margin) {
+  return (p.array() > lo.array() - margin).all() && (p.array() < hi.array() + margin).all();
+}
+
+TEST(LocalPlanner, GoesAroundABoxTheGlobalPathRunsThrough) {
+  LocalPlannerParams p;
+  p.inflation_m = 0.4;
+  LocalPlanner local(p, nullptr);
+  local.addCloud(boxCloud({2.0f, -1.0f, 0.0f}, {3.0f, 1.0f, 4.0f}), Pose3::Identity());
+  const std::vector<Eigen::Vector3d> global{{0, 0, 2}, {10, 0, 2}};
+  const auto plan = local.plan({0, 0, 2}, global);
+  ASSERT_TRUE(plan.found) << plan.failure;
+  EXPECT_TRUE(plan.global_path_blocked);
+  EXPECT_FALSE(plan.replan_global);
+  // Every segment keeps out of the box grown by the robot radius less one cell diagonal (the grid
+  // measures clearance between cell centres), sampled every 1 % of a segment.
+  for (std::size_t i = 1; i < plan.path.size(); ++i)
+    for (double t = 0; t <= 1.0; t += 0.01) {
+      const Eigen::Vector3d q = plan.path[i - 1] + t * (plan.path[i] - plan.path[i - 1]);
+      EXPECT_FALSE(insideBox(q, {2.0, -1.0, 0.0}, {3.0, 1.0, 4.0}, 0.4 - 0.2 * std::sqrt(2.0))) << q.transpose();
+    }
+  EXPECT_NEAR(plan.local_goal.x(), 5.0, 0.2);  // 5 m of look-ahead
+}
+
+TEST(LocalPlanner, UgvUsesItsPlanarScan) {
+  LocalPlannerParams p;
+  p.planar = true;
+  p.inflation_m = 0.5;
+  LocalPlanner local(p, nullptr);
+  // A Hokuyo at 0.35 m sees a wall segment 3 m ahead across the path.
+  msgs::LaserScan scan;
+  scan.angle_min = static_cast<float>(-0.75 * kPi);
+  scan.angle_increment = static_cast<float>(1.5 * kPi / 1080);
+  for (int i = 0; i <= 1080; ++i) {
+    const double a = scan.angle_min + scan.angle_increment * i;
+    const double r = std::abs(std::cos(a)) > 1e-6 ? 3.0 / std::cos(a) : 100.0;
+    const double y = r * std::sin(a);
+    scan.ranges.push_back(std::cos(a) > 0 && std::abs(y) <= 1.0 ? static_cast<float>(r) : std::numeric_limits<float>::quiet_NaN());
+  }
+  Pose3 sensor = Pose3::Identity();
+  sensor.translation() = Eigen::Vector3d(0, 0, 0.35);
+  local.addScan(scan, sensor);
+  const auto plan = local.plan({0, 0, 0}, {{0, 0, 0}, {8, 0, 0}});
+  ASSERT_TRUE(plan.found) << plan.failure;
+  EXPECT_TRUE(plan.global_path_blocked);
+  bool detoured = false;
+  for (const auto& q : plan.path) detoured = detoured || std::abs(q.y()) > 1.2;
+  EXPECT_TRUE(detoured);
+  for (const auto& q : plan.path) EXPECT_EQ(q.z(), 0.0);
+}
+
+TEST(LocalPlanner, AWallAcrossTheWindowAsksForAGlobalReplan) {
+  LocalPlannerParams p;
+  LocalPlanner local(p, nullptr);
+  local.addCloud(boxCloud({2.0f, -7.0f, -2.0f}, {2.3f, 7.0f, 6.0f}), Pose3::Identity());
+  const auto plan = local.plan({0, 0, 2}, {{0, 0, 2}, {10, 0, 2}});
+  EXPECT_FALSE(plan.found);
+  EXPECT_TRUE(plan.replan_global);
+  EXPECT_FALSE(plan.failure.empty());
+}
+
+TEST(LocalPlanner, PriorMapObstaclesCountButAreNotNews) {
+  map::GridGeometry g;
+  g.origin = {-10, -10, 0};
+  g.resolution = 0.2;
+  g.size = {100, 100, 30};
+  map::VoxelGrid prior(g, map::CellState::Free);
+  for (int z = 0; z < 20; ++z)
+    for (int y = 45; y < 55; ++y)
+      for (int x = 60; x < 65; ++x) prior.set({x, y, z}, map::CellState::Occupied);  // x 2..3 m, y -1..1 m
+  LocalPlanner local(LocalPlannerParams{}, &prior);
+  const auto plan = local.plan({0, 0, 2}, {{0, 0, 2}, {10, 0, 2}});
+  ASSERT_TRUE(plan.found);
+  EXPECT_FALSE(plan.global_path_blocked);  // the prior map knew it
+  for (const auto& q : plan.path) EXPECT_FALSE(insideBox(q, {2.0, -1.0, 0.0}, {3.0, 1.0, 4.0}, 0.2));
+}
+
+}  // namespace
+}  // namespace brigade::planning
