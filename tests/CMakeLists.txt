@@ -85,3 +85,8 @@ set_tests_properties(bench_planner_arena_table PROPERTIES LABELS bench)
 # a timed test, so it only prints.
 add_test(NAME bench_sim_default COMMAND brigade sim --scenario ${S}/default.yaml --seconds 120 --json)
 set_tests_properties(bench_sim_default PROPERTIES LABELS bench)
+
+brigade_test(local_planner_in_sim_test SOURCES local_planner_in_sim_test.cpp DEPS brigade::sim brigade::planning LABELS integration)
+if(TARGET local_planner_in_sim_test)
+  target_compile_definitions(local_planner_in_sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
