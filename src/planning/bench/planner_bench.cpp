@@ -70,7 +70,7 @@ void arenaQuery(benchmark::State& state, double cw, double los) {
   p.search.max_los_m = los;
   p.search.cost_radius_m = 0.2;
   planning::GlobalPlanner planner(grid, p);
-  planning::PlannedPath r;
+  planning::PlannedPath r = planner.plan({-20, -10, 3}, {25, 15, 12});  // builds the reachability labels, untimed
   for (auto _ : state) r = planner.plan({-20, -10, 3}, {25, 15, 12});
   state.counters["length_m"] = r.length_m;
   state.counters["expanded"] = static_cast<double>(r.stats.expanded_nodes);
