@@ -8,9 +8,9 @@
 //      distance LoS (Algorithm 1's SetVertex test read as: re-parent when there is NO line of
 //      sight OR the distance exceeds LoS).
 // With C_w = 0 and LoS = infinity it is plain Lazy Theta*: line of sight is checked lazily, once,
-// when a vertex is expanded. With C_w > 0 the cost of a link needs the walk along it anyway, so
-// line of sight is checked with it (as Theta* does) and the lazy check is skipped. Where UPO's
-// implementation differs, see docs/planning.md.
+// when a vertex is expanded. With C_w > 0 a link's cost needs the walk along it; by default that
+// walk is lazy too (an estimate from the link's end cells until the vertex is expanded, see
+// `cost_evaluation`). Where UPO's implementation differs, see docs/planning.md.
 
 #include <cstdint>
 #include <limits>
