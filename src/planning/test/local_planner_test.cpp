@@ -98,3 +98,51 @@ TEST(LocalPlanner, PriorMapObstaclesCountButAreNotNews) {
 
 }  // namespace
 }  // namespace brigade::planning
+
+#include "brigade/planning/global_planner.hpp"
+
+namespace brigade::planning {
+namespace {
+
+map::NavGrid wallGrid() {
+  // 10 x 6 m at 0.2 m, one layer, a wall x 4.0-4.4 m for y < 5 m.
+  map::GridGeometry g;
+  g.resolution = 0.2;
+  g.size = {50, 30, 1};
+  std::vector<std::uint8_t> blocked(g.cellCount(), 0);
+  for (int y = 0; y < 25; ++y)
+    for (int x = 20; x < 22; ++x) blocked[g.indexOf({x, y, 0})] = 1;
+  return map::NavGrid(g, blocked, map::NavGridParams{.inflation_m = 0.2, .unknown_is_obstacle = false});
+}
+
+TEST(GlobalPlanner, SnapsAStartInsideAnObstacleAndRefusesOneTooDeep) {
+  const auto grid = wallGrid();
+  GlobalPlannerParams p;
+  p.snap_radius_m = 0.5;
+  GlobalPlanner planner(grid, p);
+  // (4.05, 1) is inside the wall, 0.15 m from its west face (+ 0.2 m inflation): snapped.
+  const auto snapped = planner.plan({4.05, 1.0, 0.1}, {8.0, 1.0, 0.1});
+  ASSERT_TRUE(snapped.found) << snapped.failure;
+  EXPECT_TRUE(snapped.start_snapped);
+  EXPECT_LT((snapped.start - Eigen::Vector3d(4.05, 1.0, 0.1)).head<2>().norm(), 0.5 + 1e-9);
+  EXPECT_TRUE(pathIsValid(snapped.grid_path, grid, false));
+  EXPECT_NEAR(snapped.points.front().z(), 0.1, 1e-12);  // 2D paths keep the request's height
+  // With no room to snap, the refusal says where and why.
+  p.snap_radius_m = 0.1;
+  GlobalPlanner strict(grid, p);
+  const auto refused = strict.plan({4.2, 1.0, 0.0}, {8.0, 1.0, 0.0});
+  EXPECT_FALSE(refused.found);
+  EXPECT_NE(refused.failure.find("start (4.20, 1.00, 0.00) is inside an (inflated) obstacle and no free cell lies within 0.1 m"),
+            std::string::npos)
+      << refused.failure;
+  const auto outside = strict.plan({-3.0, 1.0, 0.0}, {8.0, 1.0, 0.0});
+  EXPECT_NE(outside.failure.find("is outside the map"), std::string::npos) << outside.failure;
+  // Around the wall's end: longer than the straight line, clear of the wall.
+  const auto around = planner.plan({1.0, 1.0, 0.0}, {8.0, 1.0, 0.0});
+  ASSERT_TRUE(around.found);
+  EXPECT_GT(around.length_m, 7.0 + 1.0);
+  EXPECT_GE(around.min_clearance_m, 0.2);
+}
+
+}  // namespace
+}  // namespace brigade::planning
