@@ -37,6 +37,17 @@ struct Tally {
   double ratio_sum = 0;
   std::size_t ratio_n = 0;
   double ms_sum = 0, expanded_sum = 0;
+  /// The common figures; `ratio_key` names the mean length ratio to the file's optimum.
+  nlohmann::json json(const std::string& scen, const char* ratio_key) const {
+    return {{"scen", scen},
+            {"queries", queries},
+            {"valid", valid},
+            {"invalid", invalid},
+            {"not_found", not_found},
+            {ratio_key, ratio_n ? ratio_sum / static_cast<double>(ratio_n) : 0.0},
+            {"mean_ms", queries ? ms_sum / static_cast<double>(queries) : 0.0},
+            {"mean_expanded", queries ? expanded_sum / static_cast<double>(queries) : 0.0}};
+  }
   void add(const planning::GridPath& p, const map::NavGrid& grid, double reference) {
     ++queries;
     ms_sum += p.stats.ms;
@@ -96,15 +107,8 @@ void addBenchCommand(CLI::App& app, Action& action) {
           ++anya_n;
         }
       }
-      nlohmann::json j = {{"scen", o2->scen},
-                          {"vertices", o2->vertices},
-                          {"queries", t.queries},
-                          {"valid", t.valid},
-                          {"invalid", t.invalid},
-                          {"not_found", t.not_found},
-                          {"mean_ratio_to_octile", t.ratio_n ? t.ratio_sum / static_cast<double>(t.ratio_n) : 0.0},
-                          {"mean_ms", t.queries ? t.ms_sum / static_cast<double>(t.queries) : 0.0},
-                          {"mean_expanded", t.queries ? t.expanded_sum / static_cast<double>(t.queries) : 0.0}};
+      nlohmann::json j = t.json(o2->scen, "mean_ratio_to_octile");
+      j["vertices"] = o2->vertices;
       if (!o2->anya.empty()) {
         j["anya_queries"] = anya_n;
         j["mean_ratio_to_anya"] = anya_n ? anya_sum / static_cast<double>(anya_n) : 0.0;
@@ -209,14 +213,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
       planning::LazyThetaStar lts(grid, {});
       Tally t;
       for (const auto& q : queries) t.add(lts.plan(q.start, q.goal), grid, q.optimal);
-      const nlohmann::json j = {{"scen", o3->scen},
-                                {"queries", t.queries},
-                                {"valid", t.valid},
-                                {"invalid", t.invalid},
-                                {"not_found", t.not_found},
-                                {"mean_ratio_to_optimal", t.ratio_n ? t.ratio_sum / static_cast<double>(t.ratio_n) : 0.0},
-                                {"mean_ms", t.queries ? t.ms_sum / static_cast<double>(t.queries) : 0.0},
-                                {"mean_expanded", t.queries ? t.expanded_sum / static_cast<double>(t.queries) : 0.0}};
+      const nlohmann::json j = t.json(o3->scen, "mean_ratio_to_optimal");
       if (o3->json) printJson(j);
       else
         std::cout << fmt::format("{}: {} queries, {} valid, {} invalid, {} without path; length / 26-connected optimum {:.4f}; {:.3f} ms per query\n",

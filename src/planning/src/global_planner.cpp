@@ -16,27 +16,27 @@ LazyThetaStarParams onCentres(LazyThetaStarParams p) {
 GlobalPlanner::GlobalPlanner(const map::NavGrid& grid, GlobalPlannerParams params)
     : grid_(&grid), params_(params), search_(grid, onCentres(params.search)) {}
 
-bool GlobalPlanner::snap(const Eigen::Vector3d& p, Eigen::Vector3i& cell, bool& moved) const {
-  const auto& geo = grid_->geometry();
+bool nearestFreeCell(const map::NavGrid& grid, const Eigen::Vector3d& p, double radius_m, Eigen::Vector3i& cell, bool& moved) {
+  const auto& geo = grid.geometry();
   Eigen::Vector3d q = p;
-  if (grid_->is2D()) q.z() = geo.origin.z() + 0.5 * geo.resolution;
+  if (grid.is2D()) q.z() = geo.origin.z() + 0.5 * geo.resolution;
   const Eigen::Vector3i c = geo.cellOf(q);
   moved = false;
-  if (geo.contains(c) && !grid_->blocked(c)) {
+  if (geo.contains(c) && !grid.blocked(c)) {
     cell = c;
     return true;
   }
-  const int r = static_cast<int>(std::ceil(params_.snap_radius_m / geo.resolution));
-  const int rz = grid_->is2D() ? 0 : r;
+  const int r = static_cast<int>(std::ceil(radius_m / geo.resolution));
+  const int rz = grid.is2D() ? 0 : r;
   double best = std::numeric_limits<double>::infinity();
   for (int dz = -rz; dz <= rz; ++dz)
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
         const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-        if (!geo.contains(n) || grid_->blocked(n)) continue;
+        if (!geo.contains(n) || grid.blocked(n)) continue;
         const double d = (geo.centerOf(n) - q).norm();
         // Ties go to the lowest index, so the choice does not depend on loop details.
-        if (d <= params_.snap_radius_m && d < best) best = d, cell = n;
+        if (d <= radius_m && d < best) best = d, cell = n;
       }
   moved = std::isfinite(best);
   return moved;
@@ -47,12 +47,12 @@ PlannedPath GlobalPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector
   const auto& geo = grid_->geometry();
   Eigen::Vector3i s, g;
   auto describe = [](const Eigen::Vector3d& p) { return fmt::format("({:.2f}, {:.2f}, {:.2f})", p.x(), p.y(), p.z()); };
-  if (!snap(from, s, out.start_snapped)) {
+  if (!nearestFreeCell(*grid_, from, params_.snap_radius_m, s, out.start_snapped)) {
     out.failure = fmt::format("start {} is {} and no free cell lies within {} m", describe(from),
                               geo.contains(from) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
     return out;
   }
-  if (!snap(to, g, out.goal_snapped)) {
+  if (!nearestFreeCell(*grid_, to, params_.snap_radius_m, g, out.goal_snapped)) {
     out.failure = fmt::format("goal {} is {} and no free cell lies within {} m", describe(to),
                               geo.contains(to) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
     return out;

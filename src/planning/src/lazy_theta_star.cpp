@@ -124,7 +124,6 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   Stopwatch clock;
   GridPath out;
   out.corners = corners_;
-  stats_ = &out.stats;
   const auto& geo = nodes_;
   auto failed = [&](std::string why) {
     out.failure = std::move(why);

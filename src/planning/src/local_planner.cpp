@@ -6,6 +6,7 @@
 
 #include "brigade/core/polyline.hpp"
 #include "brigade/core/clock.hpp"
+#include "brigade/planning/global_planner.hpp"
 #include "brigade/planning/line_of_sight.hpp"
 
 namespace brigade::planning {
@@ -116,31 +117,14 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
   LazyThetaStarParams sp = params_.search;
   sp.vertices = "centres";
   LazyThetaStar search(grid, sp);
-  auto nearestFree = [&](const Eigen::Vector3d& p, Eigen::Vector3i& cell) {
-    const Eigen::Vector3i c = geo.cellOf(flat(p));
-    if (geo.contains(c) && !grid.blocked(c)) {
-      cell = c;
-      return true;
-    }
-    const int r = static_cast<int>(std::ceil(params_.snap_radius_m / res));
-    double best = std::numeric_limits<double>::infinity();
-    for (int dz = params_.planar ? 0 : -r; dz <= (params_.planar ? 0 : r); ++dz)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx) {
-          const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-          if (!geo.contains(n) || grid.blocked(n)) continue;
-          const double d = (n - c).cast<double>().norm();
-          if (d * res <= params_.snap_radius_m && d < best) best = d, cell = n;
-        }
-    return std::isfinite(best);
-  };
   Eigen::Vector3i s, g;
-  if (!nearestFree(robot, s)) {
+  bool moved = false;
+  if (!nearestFreeCell(grid, robot, params_.snap_radius_m, s, moved)) {
     out.failure = "the robot's cell and its surroundings are blocked in the local grid";
     out.replan_global = true;
     return out;
   }
-  if (!nearestFree(goal, g)) {
+  if (!nearestFreeCell(grid, goal, params_.snap_radius_m, g, moved)) {
     out.failure = fmt::format("the local goal ({:.2f}, {:.2f}, {:.2f}) is blocked", goal.x(), goal.y(), goal.z());
     out.replan_global = true;
     return out;

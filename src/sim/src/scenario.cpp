@@ -108,8 +108,9 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
 
   // Random clutter last: it keeps clear of robots, fires, the take-off zone and other geometry.
   const auto& rc = s.spec.random_clutter;
+  const int rc_line = root["random_clutter"] ? root["random_clutter"].Mark().line + 1 : 0;
   if (rc.count > 0 && materialIndex(s.world, rc.material) == s.world.materials.size())
-    throw ParamError(file, root["random_clutter"] ? root["random_clutter"].Mark().line + 1 : 0, "random_clutter.material",
+    throw ParamError(file, rc_line, "random_clutter.material",
                      "unknown arena material '" + rc.material + "'");
   auto rng = trial.child("clutter").at(0);
   int placed = 0;
@@ -138,7 +139,7 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
     addClutterBox(s.world, b, file, 0, "random_clutter");
   }
   if (placed < rc.count)
-    throw ParamError(file, root["random_clutter"] ? root["random_clutter"].Mark().line + 1 : 0, "random_clutter.count",
+    throw ParamError(file, rc_line, "random_clutter.count",
                      fmt::format("only {} of {} clutter boxes fit in the region with the clearance asked", placed, rc.count));
   return s;
 }

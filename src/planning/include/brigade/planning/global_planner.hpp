@@ -38,6 +38,10 @@ struct PlannedPath {
   SearchStatistics stats;
 };
 
+/// The usable cell nearest to `p` (2D grids: in their layer) within `radius_m`; `moved` says
+/// whether it is another cell than the one holding `p`. False when there is none.
+bool nearestFreeCell(const map::NavGrid& grid, const Eigen::Vector3d& p, double radius_m, Eigen::Vector3i& cell, bool& moved);
+
 class GlobalPlanner {
  public:
   /// `grid` must outlive the planner. For a 2D grid, points keep the z of the request's start.
@@ -46,8 +50,6 @@ class GlobalPlanner {
   const map::NavGrid& grid() const { return *grid_; }
 
  private:
-  /// The usable cell nearest to `p` within the snap radius, if any.
-  bool snap(const Eigen::Vector3d& p, Eigen::Vector3i& cell, bool& moved) const;
   const map::NavGrid* grid_;
   GlobalPlannerParams params_;
   LazyThetaStar search_;

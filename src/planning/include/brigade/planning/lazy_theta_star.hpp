@@ -114,7 +114,6 @@ class LazyThetaStar {
   std::vector<Node, HugePageAllocator<Node>> nodes_state_;
   std::uint32_t query_ = 0;
   std::vector<Open> heap_;
-  SearchStatistics* stats_ = nullptr;
 };
 
 /// The straight-line length of a path of vertices, in cells.
