@@ -146,7 +146,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
         Eigen::Vector3d from, to;
       };
       const Query queries[] = {{"ugv_enters_building_2d", &grid2, {-3.0, -4.0, 0.0}, {-6.0, 3.0, 0.0}},
-                               {"uav_rounds_tower_3d", &grid3, {-3.0, -3.0, 8.0}, {14.0, 14.0, 8.0}}};
+                               {"uav_rounds_tower_3d", &grid3, {4.0, -1.5, 4.0}, {12.5, 6.0, 4.0}}};
       const double inf = std::numeric_limits<double>::infinity();
       nlohmann::json tables = nlohmann::json::object();
       for (const auto& q : queries) {
@@ -173,8 +173,8 @@ void addBenchCommand(CLI::App& app, Action& action) {
           }
         tables[q.name] = {{"from", {q.from.x(), q.from.y(), q.from.z()}}, {"to", {q.to.x(), q.to.y(), q.to.z()}}, {"rows", rows}};
       }
-      // The speed query, beside the paper's planners (UPO: 90 ms / 73,807 / 52.67 m plain,
-      // 2.2 s / 415,951 / 55.11 m cost-aware).
+      // The speed query, beside the paper's planners (tools/upo_side_by_side measured UPO at 92-136 ms / 73,861 / 52.67 m plain,
+      // 2.5-2.6 s / 393,143 / 54.94 m cost-aware).
       nlohmann::json speed = nlohmann::json::object();
       for (const auto& [name, cw, los] : {std::tuple{"plain", 0.0, inf}, std::tuple{"safety_cw0.3_los2", 0.3, 2.0}}) {
         planning::GlobalPlannerParams p;
