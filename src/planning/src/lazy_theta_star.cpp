@@ -147,11 +147,18 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
     return static_cast<float>(move_length_[m] * (1.0 + params_.cost_weight * 0.5 * (cell_cost_[a] + cell_cost_[b])));
   };
   const double los_cells = params_.max_los_m / geo.resolution;
+  // Squared, in integers: no square root per neighbour (an infinite LoS always holds).
+  const bool los_limited = std::isfinite(los_cells);
+  const std::int64_t los_sq = los_limited ? static_cast<std::int64_t>(std::floor(los_cells * los_cells)) : 0;
+  auto withinLos = [&](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    if (!los_limited) return true;
+    const Eigen::Matrix<std::int64_t, 3, 1> d = (a - b).cast<std::int64_t>();
+    return d.squaredNorm() <= los_sq;
+  };
   const auto s0 = static_cast<std::uint32_t>(geo.indexOf(start)), sg = static_cast<std::uint32_t>(geo.indexOf(goal));
   const Eigen::Vector3d goal_d = goal.cast<double>();
   auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((c.cast<double>() - goal_d).norm()); };
   // Ties on f go to the deeper node: on open ground that walks straight to the goal.
-  auto worse = [](const Open& a, const Open& b) { return a.key > b.key; };
   auto bits = [](float v) {
     std::uint32_t b;
     std::memcpy(&b, &v, sizeof b);
@@ -159,8 +166,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
   };
   auto push = [&](std::uint32_t i, const Eigen::Vector3i& c) {
     const float g = nodes_state_[i].g;
-    heap_.push_back({(std::uint64_t{bits(g + h(c))} << 32) | (0xffffffffu - bits(g)), i});
-    std::push_heap(heap_.begin(), heap_.end(), worse);
+    open_.push({(std::uint64_t{bits(g + h(c))} << 32) | (0xffffffffu - bits(g)), i});
   };
   const CellMask mask = maskOf(*grid_, false);
   const Eigen::Vector3i& size = geo.size;
@@ -178,14 +184,12 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
       if (mask.blocked[ci + o]) return false;
     return true;
   };
-  heap_.clear();
+  open_.clear();
   nodes_state_[s0] = Node{0.0f, s0, query_};
   push(s0, start);
   bool unused = true;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), worse);
-    const Open top = heap_.back();
-    heap_.pop_back();
+  while (!open_.empty()) {
+    const OpenList::Entry top = open_.pop();
     const std::uint32_t s = top.index;
     Node& ns = nodes_state_[s];
     if (ns.mark == query_ + 1 || (0xffffffffu - static_cast<std::uint32_t>(top.key)) != bits(ns.g)) continue;  // closed, or stale
@@ -194,7 +198,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
     // SetVertex: keep the assumed parent only when it is within LoS and (lazily) visible.
     if (ns.parent != s) {
       const Eigen::Vector3i cp = cellOf(ns.parent);
-      bool reparent = (cp - cs).cast<double>().norm() > los_cells;
+      bool reparent = !withinLos(cp, cs);
       if (!reparent && !cost_mode) {
         ++out.stats.los_checks;
         reparent = !visible(cp, cs);
@@ -266,7 +270,7 @@ GridPath LazyThetaStar::plan(const Eigen::Vector3i& start, const Eigen::Vector3i
       // cost-aware mode, visible); path 1 through s otherwise.
       float g = kInf;
       std::uint32_t parent = s;
-      if (ps != s && (cps - cn).cast<double>().norm() <= los_cells) {
+      if (ps != s && withinLos(cps, cn)) {
         if (lazy_cost) {
           // An estimate from the end cells; checked when `n` is expanded.
           const double length = (cps - cn).cast<double>().norm();

@@ -22,6 +22,7 @@
 #include "brigade/core/huge_page_allocator.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/map/nav_grid.hpp"
+#include "brigade/planning/open_list.hpp"
 
 namespace brigade::planning {
 
@@ -81,12 +82,6 @@ class LazyThetaStar {
   bool vertexUsable(const Eigen::Vector3i& v, bool endpoint = false) const;
 
  private:
-  /// An open-list entry: f in the high 32 bits and the complement of g in the low ones, so one
-  /// integer comparison orders by f, then deeper first (positive floats order as their bits).
-  struct Open {
-    std::uint64_t key;
-    std::uint32_t index;
-  };
   /// One vertex's search state, packed so that a visit touches one cache line.
   struct Node {
     float g;
@@ -113,7 +108,9 @@ class LazyThetaStar {
   std::vector<float> cell_cost_;   ///< c(d) per cell (when C_w > 0)
   std::vector<Node, HugePageAllocator<Node>> nodes_state_;
   std::uint32_t query_ = 0;
-  std::vector<Open> heap_;
+  /// Keys: f in the high 32 bits and the complement of g in the low ones, so one integer
+  /// comparison orders by f, then deeper first (positive floats order as their bits).
+  OpenList open_;
 };
 
 /// The straight-line length of a path of vertices, in cells.
