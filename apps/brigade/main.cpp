@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   brigade::app::addSimCommand(app, action);
   brigade::app::addBenchCommand(app, action);
   brigade::app::addPlanCommand(app, action);
+  brigade::app::addBtCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

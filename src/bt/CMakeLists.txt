@@ -1,0 +1,11 @@
+find_package(tinyxml2 REQUIRED)
+
+brigade_module(bt
+  SOURCES src/status.cpp src/value.cpp src/blackboard.cpp src/ports.cpp src/script.cpp src/tree_node.cpp
+          src/control_nodes.cpp src/decorator_nodes.cpp src/leaf_nodes.cpp src/factory.cpp
+  PUBLIC_DEPS brigade::core Eigen3::Eigen
+  PRIVATE_DEPS tinyxml2::tinyxml2 fmt::fmt)
+
+brigade_test(bt_test
+  SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp
+  DEPS brigade::bt)

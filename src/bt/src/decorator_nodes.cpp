@@ -1,0 +1,321 @@
+// The decorators, with BT.CPP 4.10's semantics. Time (Timeout, Delay) is the tree's clock,
+// checked when the node is ticked: a timed-out child is halted at the first tick after the
+// deadline, where BT.CPP's timer thread halts it at the deadline itself.
+
+#include <fmt/format.h>
+
+#include "brigade/bt/factory.hpp"
+#include "builtin_nodes.hpp"
+
+namespace brigade::bt {
+
+namespace {
+
+[[noreturn]] void idleChild(const TreeNode& n) { throw Error(fmt::format("[{}]: A children should not return IDLE", n.name())); }
+
+class InverterNode : public DecoratorNode {
+ public:
+  using DecoratorNode::DecoratorNode;
+
+ protected:
+  NodeStatus tick() override {
+    setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    switch (s) {
+      case NodeStatus::Success: resetChild(); return NodeStatus::Failure;
+      case NodeStatus::Failure: resetChild(); return NodeStatus::Success;
+      case NodeStatus::Running:
+      case NodeStatus::Skipped: return s;
+      case NodeStatus::Idle: idleChild(*this);
+    }
+    return status();
+  }
+};
+
+/// ForceSuccess / ForceFailure: a completed child's result replaced.
+class ForceNode : public DecoratorNode {
+ public:
+  ForceNode(const std::string& name, NodeConfig config, NodeStatus forced) : DecoratorNode(name, std::move(config)), forced_(forced) {}
+
+ protected:
+  NodeStatus tick() override {
+    setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      resetChild();
+      return forced_;
+    }
+    return s;
+  }
+
+ private:
+  NodeStatus forced_;
+};
+
+/// Repeat (num_cycles successes) and RetryUntilSuccessful (num_attempts failures); -1: forever.
+class LoopNode : public DecoratorNode {
+ public:
+  LoopNode(const std::string& name, NodeConfig config, bool retry) : DecoratorNode(name, std::move(config)), retry_(retry) {}
+
+ protected:
+  NodeStatus tick() override {
+    const char* port = retry_ ? "num_attempts" : "num_cycles";
+    auto n = getInput<int>(port);
+    if (!n) throw Error(fmt::format("Missing parameter [{}] in {}", port, retry_ ? "RetryNode" : "RepeatNode"));
+    int limit = *n;
+    // Retry counts failures until a success; Repeat counts successes until a failure.
+    const NodeStatus again = retry_ ? NodeStatus::Failure : NodeStatus::Success;
+    const NodeStatus done = retry_ ? NodeStatus::Success : NodeStatus::Failure;
+    bool loop = count_ < limit || limit == -1;
+    setStatus(NodeStatus::Running);
+    while (loop) {
+      const NodeStatus before = child()->status();
+      const NodeStatus s = child()->executeTick();
+      if (s == again) {
+        ++count_;
+        if (retry_) limit = getInput<int>(port).value_or(limit);  // BT.CPP re-reads num_attempts
+        loop = count_ < limit || limit == -1;
+        resetChild();
+        if (before == NodeStatus::Idle && loop) {
+          // BT.CPP yields here (its trees always have a wake-up signal); tickOnce() ticks again.
+          emitWakeUpSignal();
+          return NodeStatus::Running;
+        }
+      } else if (s == done) {
+        count_ = 0;
+        resetChild();
+        return s;
+      } else if (s == NodeStatus::Running) {
+        return s;
+      } else if (s == NodeStatus::Skipped) {
+        resetChild();
+        return s;
+      } else {
+        idleChild(*this);
+      }
+    }
+    count_ = 0;
+    return again;
+  }
+  void halt() override {
+    count_ = 0;
+    DecoratorNode::halt();
+  }
+
+ private:
+  bool retry_;
+  int count_ = 0;
+};
+
+class KeepRunningUntilFailureNode : public DecoratorNode {
+ public:
+  using DecoratorNode::DecoratorNode;
+
+ protected:
+  NodeStatus tick() override {
+    setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    switch (s) {
+      case NodeStatus::Failure: resetChild(); return NodeStatus::Failure;
+      case NodeStatus::Success: resetChild(); return NodeStatus::Running;
+      case NodeStatus::Running: return NodeStatus::Running;
+      default: break;
+    }
+    return status();
+  }
+};
+
+class TimeoutNode : public DecoratorNode {
+ public:
+  using DecoratorNode::DecoratorNode;
+  static PortsList providedPorts() {
+    return {InputPort<unsigned>("msec", "After a certain amount of time, halt() the child if it is still running.")};
+  }
+
+ protected:
+  NodeStatus tick() override {
+    auto msec = getInput<unsigned>("msec");
+    if (!msec) throw Error("Missing parameter [msec] in TimeoutNode");
+    if (!started_) {
+      started_ = true;
+      setStatus(NodeStatus::Running);
+      armed_ = *msec > 0;
+      deadline_ = now() + std::chrono::milliseconds(*msec);
+    } else if (armed_ && now() >= deadline_ && child()->status() == NodeStatus::Running) {
+      resetChild();
+      started_ = false;
+      return NodeStatus::Failure;
+    }
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      started_ = false;
+      resetChild();
+    }
+    return s;
+  }
+  void halt() override {
+    started_ = false;
+    DecoratorNode::halt();
+  }
+
+ private:
+  bool started_ = false, armed_ = false;
+  Time deadline_;
+};
+
+class DelayNode : public DecoratorNode {
+ public:
+  using DecoratorNode::DecoratorNode;
+  static PortsList providedPorts() { return {InputPort<unsigned>("delay_msec", "Tick the child after a few milliseconds")}; }
+
+ protected:
+  NodeStatus tick() override {
+    auto msec = getInput<unsigned>("delay_msec");
+    if (!msec) throw Error("Missing parameter [delay_msec] in DelayNode");
+    if (!started_) {
+      started_ = true;
+      setStatus(NodeStatus::Running);
+      deadline_ = now() + std::chrono::milliseconds(*msec);
+    }
+    if (now() < deadline_) return NodeStatus::Running;
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      started_ = false;
+      resetChild();
+    }
+    return s;
+  }
+  void halt() override {
+    started_ = false;
+    DecoratorNode::halt();
+  }
+
+ private:
+  bool started_ = false;
+  Time deadline_;
+};
+
+class RunOnceNode : public DecoratorNode {
+ public:
+  using DecoratorNode::DecoratorNode;
+  static PortsList providedPorts() {
+    return {InputPort<bool>("then_skip", "true", "If true, skip after the first execution, otherwise return the same NodeStatus returned once by the child.")};
+  }
+
+ protected:
+  NodeStatus tick() override {
+    const bool skip = getInput<bool>("then_skip").value_or(true);
+    if (done_) return skip ? NodeStatus::Skipped : returned_;
+    setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      done_ = true;
+      returned_ = s;
+      resetChild();
+    }
+    return s;
+  }
+
+ private:
+  bool done_ = false;
+  NodeStatus returned_ = NodeStatus::Idle;
+};
+
+/// Precondition: ticks the child while the `if` script holds (checked until the child runs);
+/// otherwise returns `else`.
+class PreconditionNode : public DecoratorNode {
+ public:
+  PreconditionNode(const std::string& name, NodeConfig config) : DecoratorNode(name, std::move(config)) { load(); }
+  static PortsList providedPorts() {
+    return {InputPort<std::string>("if"), InputPort<NodeStatus>("else", "FAILURE", "Return status if condition is false")};
+  }
+
+ protected:
+  NodeStatus tick() override {
+    load();
+    auto otherwise = getInput<NodeStatus>("else");
+    if (!otherwise) throw Error("Missing parameter [else] in Precondition");
+    ScriptContext ctx = scriptContext();
+    if (!running_) running_ = script_.evaluateCondition(ctx);
+    if (!running_) return *otherwise;
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      resetChild();
+      running_ = false;
+    }
+    return s;
+  }
+  void halt() override {
+    running_ = false;
+    DecoratorNode::halt();
+  }
+
+ private:
+  void load() {
+    auto code = getInput<std::string>("if");
+    if (!code) throw Error("Missing parameter [if] in Precondition");
+    if (!script_.empty() && *code == script_.code()) return;
+    script_ = Script::parse(*code);
+  }
+  Script script_;
+  bool running_ = false;
+};
+
+class SubTreeNode : public DecoratorNode {
+ public:
+  SubTreeNode(const std::string& name, NodeConfig config, std::string id) : DecoratorNode(name, std::move(config)), id_(std::move(id)) {}
+  NodeKind kind() const override { return NodeKind::SubTree; }
+
+ protected:
+  NodeStatus tick() override {
+    if (status() == NodeStatus::Idle) setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) resetChild();
+    return s;
+  }
+
+ private:
+  std::string id_;
+};
+
+template <class Make>
+void add(BehaviorTreeFactory& f, const std::string& id, PortsList ports, std::string description, Make make) {
+  NodeManifest m;
+  m.kind = NodeKind::Decorator;
+  m.id = id;
+  m.ports = std::move(ports);
+  m.description = std::move(description);
+  m.builtin = true;
+  f.registerBuilder(std::move(m), [id, make](const std::string& name, NodeConfig config) -> std::unique_ptr<TreeNode> {
+    auto node = make(name, std::move(config));
+    node->setRegistrationId(id);
+    return node;
+  });
+}
+
+}  // namespace
+
+std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config, const std::string& subtree_id) {
+  auto node = std::make_unique<SubTreeNode>(name, std::move(config), subtree_id);
+  node->setRegistrationId("SubTree");
+  return node;
+}
+
+void registerDecoratorNodes(BehaviorTreeFactory& f) {
+  using C = NodeConfig;
+  using S = std::string;
+  add(f, "Inverter", {}, "SUCCESS becomes FAILURE and the other way round", [](const S& n, C c) { return std::make_unique<InverterNode>(n, std::move(c)); });
+  add(f, "ForceSuccess", {}, "A completed child succeeds", [](const S& n, C c) { return std::make_unique<ForceNode>(n, std::move(c), NodeStatus::Success); });
+  add(f, "ForceFailure", {}, "A completed child fails", [](const S& n, C c) { return std::make_unique<ForceNode>(n, std::move(c), NodeStatus::Failure); });
+  add(f, "Repeat", {InputPort<int>("num_cycles", "Repeat a successful child up to N times. Use -1 to create an infinite loop.")}, "Repeats a succeeding child",
+      [](const S& n, C c) { return std::make_unique<LoopNode>(n, std::move(c), false); });
+  add(f, "RetryUntilSuccessful", {InputPort<int>("num_attempts", "Execute again a failing child up to N times. Use -1 to create an infinite loop.")},
+      "Retries a failing child", [](const S& n, C c) { return std::make_unique<LoopNode>(n, std::move(c), true); });
+  add(f, "KeepRunningUntilFailure", {}, "RUNNING while the child succeeds", [](const S& n, C c) { return std::make_unique<KeepRunningUntilFailureNode>(n, std::move(c)); });
+  add(f, "Timeout", TimeoutNode::providedPorts(), "Halts the child after msec", [](const S& n, C c) { return std::make_unique<TimeoutNode>(n, std::move(c)); });
+  add(f, "Delay", DelayNode::providedPorts(), "Ticks the child after delay_msec", [](const S& n, C c) { return std::make_unique<DelayNode>(n, std::move(c)); });
+  add(f, "RunOnce", RunOnceNode::providedPorts(), "Ticks the child until it completes once", [](const S& n, C c) { return std::make_unique<RunOnceNode>(n, std::move(c)); });
+  add(f, "Precondition", PreconditionNode::providedPorts(), "Ticks the child when the script holds", [](const S& n, C c) { return std::make_unique<PreconditionNode>(n, std::move(c)); });
+}
+
+}  // namespace brigade::bt
