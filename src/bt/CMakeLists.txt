@@ -7,5 +7,5 @@ brigade_module(bt
   PRIVATE_DEPS tinyxml2::tinyxml2 fmt::fmt)
 
 brigade_test(bt_test
-  SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp
+  SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp test/xml_loader_test.cpp
   DEPS brigade::bt)

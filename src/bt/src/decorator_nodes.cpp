@@ -129,7 +129,7 @@ class TimeoutNode : public DecoratorNode {
  public:
   using DecoratorNode::DecoratorNode;
   static PortsList providedPorts() {
-    return {InputPort<unsigned>("msec", "After a certain amount of time, halt() the child if it is still running.")};
+    return {required(InputPort<unsigned>("msec", "After a certain amount of time, halt() the child if it is still running."))};
   }
 
  protected:
@@ -166,7 +166,7 @@ class TimeoutNode : public DecoratorNode {
 class DelayNode : public DecoratorNode {
  public:
   using DecoratorNode::DecoratorNode;
-  static PortsList providedPorts() { return {InputPort<unsigned>("delay_msec", "Tick the child after a few milliseconds")}; }
+  static PortsList providedPorts() { return {required(InputPort<unsigned>("delay_msec", "Tick the child after a few milliseconds"))}; }
 
  protected:
   NodeStatus tick() override {
@@ -227,7 +227,7 @@ class PreconditionNode : public DecoratorNode {
  public:
   PreconditionNode(const std::string& name, NodeConfig config) : DecoratorNode(name, std::move(config)) { load(); }
   static PortsList providedPorts() {
-    return {InputPort<std::string>("if"), InputPort<NodeStatus>("else", "FAILURE", "Return status if condition is false")};
+    return {required(InputPort<std::string>("if")), InputPort<NodeStatus>("else", "FAILURE", "Return status if condition is false")};
   }
 
  protected:
@@ -307,9 +307,9 @@ void registerDecoratorNodes(BehaviorTreeFactory& f) {
   add(f, "Inverter", {}, "SUCCESS becomes FAILURE and the other way round", [](const S& n, C c) { return std::make_unique<InverterNode>(n, std::move(c)); });
   add(f, "ForceSuccess", {}, "A completed child succeeds", [](const S& n, C c) { return std::make_unique<ForceNode>(n, std::move(c), NodeStatus::Success); });
   add(f, "ForceFailure", {}, "A completed child fails", [](const S& n, C c) { return std::make_unique<ForceNode>(n, std::move(c), NodeStatus::Failure); });
-  add(f, "Repeat", {InputPort<int>("num_cycles", "Repeat a successful child up to N times. Use -1 to create an infinite loop.")}, "Repeats a succeeding child",
+  add(f, "Repeat", {required(InputPort<int>("num_cycles", "Repeat a successful child up to N times. Use -1 to create an infinite loop."))}, "Repeats a succeeding child",
       [](const S& n, C c) { return std::make_unique<LoopNode>(n, std::move(c), false); });
-  add(f, "RetryUntilSuccessful", {InputPort<int>("num_attempts", "Execute again a failing child up to N times. Use -1 to create an infinite loop.")},
+  add(f, "RetryUntilSuccessful", {required(InputPort<int>("num_attempts", "Execute again a failing child up to N times. Use -1 to create an infinite loop."))},
       "Retries a failing child", [](const S& n, C c) { return std::make_unique<LoopNode>(n, std::move(c), true); });
   add(f, "KeepRunningUntilFailure", {}, "RUNNING while the child succeeds", [](const S& n, C c) { return std::make_unique<KeepRunningUntilFailureNode>(n, std::move(c)); });
   add(f, "Timeout", TimeoutNode::providedPorts(), "Halts the child after msec", [](const S& n, C c) { return std::make_unique<TimeoutNode>(n, std::move(c)); });

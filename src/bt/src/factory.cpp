@@ -276,7 +276,7 @@ class TreeBuilder {
         if (k == p.name) text = &v;
       if (!text && p.has_default && (p.direction != PortDirection::Output || blackboardKey(p.default_value, p.name))) text = &p.default_value;
       if (!text) {
-        if (p.required && p.direction != PortDirection::Output)
+        if (p.required)
           fail(doc, e, fmt::format("{}: missing required input port [{}] ({})", node_desc, p.name, p.type->name));
         continue;
       }

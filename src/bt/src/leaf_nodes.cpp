@@ -25,8 +25,8 @@ class SetBlackboardNode : public SyncActionNode {
  public:
   using SyncActionNode::SyncActionNode;
   static PortsList providedPorts() {
-    return {InputPort("value", "Value to be written into the output_key"),
-            BidirectionalPort("output_key", "Name of the blackboard entry where the value should be written")};
+    return {required(InputPort("value", "Value to be written into the output_key")),
+            required(BidirectionalPort("output_key", "Name of the blackboard entry where the value should be written"))};
   }
 
  protected:
@@ -60,7 +60,7 @@ class SetBlackboardNode : public SyncActionNode {
 class SleepNode : public StatefulActionNode {
  public:
   using StatefulActionNode::StatefulActionNode;
-  static PortsList providedPorts() { return {InputPort<unsigned>("msec")}; }
+  static PortsList providedPorts() { return {required(InputPort<unsigned>("msec"))}; }
   NodeStatus onStart() override {
     auto msec = getInput<unsigned>("msec");
     if (!msec) throw Error("Missing parameter [msec] in SleepNode");
@@ -82,7 +82,7 @@ class ScriptNode : public TreeNode {
   ScriptNode(const std::string& name, NodeConfig config, bool condition) : TreeNode(name, std::move(config)), condition_(condition) { load(); }
   NodeKind kind() const override { return condition_ ? NodeKind::Condition : NodeKind::Action; }
   static PortsList ports(bool condition) {
-    return {InputPort<std::string>("code", condition ? "Piece of code that can be parsed. Must return false or true" : "Piece of code that can be parsed")};
+    return {required(InputPort<std::string>("code", condition ? "Piece of code that can be parsed. Must return false or true" : "Piece of code that can be parsed"))};
   }
 
  protected:
