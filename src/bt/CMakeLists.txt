@@ -9,3 +9,5 @@ brigade_module(bt
 brigade_test(bt_test
   SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp test/xml_loader_test.cpp
   DEPS brigade::bt)
+
+brigade_benchmark(bt_bench SOURCES bench/bt_bench.cpp DEPS brigade::bt)

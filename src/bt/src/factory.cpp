@@ -139,8 +139,15 @@ struct TreeSource {
 
 struct BehaviorTreeFactory::Impl {
   std::map<std::string, NodeManifest, std::less<>> manifests;  // what users see
-  std::map<std::string, std::shared_ptr<const NodeManifest>, std::less<>> shared_manifests;
-  std::map<std::string, Builder, std::less<>> builders;
+  struct Registered {
+    std::shared_ptr<const NodeManifest> manifest;  ///< shared with the trees created from it
+    Builder builder;
+  };
+  struct Hash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
+  std::unordered_map<std::string, Registered, Hash, std::equal_to<>> registered;
   std::shared_ptr<ScriptEnums> enums = std::make_shared<ScriptEnums>();
   std::vector<std::unique_ptr<LoadedDocument>> documents;
   std::map<std::string, TreeSource, std::less<>> trees;
@@ -222,17 +229,18 @@ class TreeBuilder {
     config.uid = uid;
     config.path = prefix + instance_name;
     if (type_id == instance_name) config.path += "::" + std::to_string(uid);
-    const std::string node_desc = fmt::format("<{}{}>", tag, name_attr ? fmt::format(" name=\"{}\"", name_attr) : (generic ? fmt::format(" ID=\"{}\"", type_id) : ""));
+    // How messages name this node (built only when there is something to say).
+    auto describe = [&] { return fmt::format("<{}{}>", tag, name_attr ? fmt::format(" name=\"{}\"", name_attr) : (generic ? fmt::format(" ID=\"{}\"", type_id) : "")); };
 
     if (generic && *generic == NodeKind::SubTree) {
-      subtreeNode(e, doc, bb, parent, prefix, sub_index, ancestors, std::move(config), type_id, instance_name, children, node_desc);
+      subtreeNode(e, doc, bb, parent, prefix, sub_index, ancestors, std::move(config), type_id, instance_name, children, describe());
       return;
     }
-    auto mit = f_.shared_manifests.find(type_id);
-    if (mit == f_.shared_manifests.end()) fail(doc, e, "Node not recognized: " + type_id);
-    const auto& manifest = mit->second;
+    auto mit = f_.registered.find(type_id);
+    if (mit == f_.registered.end()) fail(doc, e, "Node not recognized: " + type_id);
+    const auto& manifest = mit->second.manifest;
     if (generic && *generic != manifest->kind)
-      fail(doc, e, fmt::format("{}: '{}' is registered as a {}, not a {}", node_desc, type_id, toString(manifest->kind), tag));
+      fail(doc, e, fmt::format("{}: '{}' is registered as a {}, not a {}", describe(), type_id, toString(manifest->kind), tag));
     switch (manifest->kind) {
       case NodeKind::Decorator:
         if (children != 1) fail(doc, e, fmt::format("The node '{}' must have exactly 1 child", type_id));
@@ -244,7 +252,10 @@ class TreeBuilder {
       default:
         if (children != 0) fail(doc, e, fmt::format("The node '{}' must not have any child", type_id));
     }
-    tree_.keep_alive_.push_back(manifest);
+    if (std::find(kept_.begin(), kept_.end(), manifest.get()) == kept_.end()) {
+      kept_.push_back(manifest.get());
+      tree_.keep_alive_.push_back(manifest);
+    }
     config.manifest = manifest.get();
 
     // Attributes: ports (checked against the manifest), conditions, the rest kept aside.
@@ -255,17 +266,17 @@ class TreeBuilder {
       if (isAllowedPortName(an)) {
         const PortInfo* p = manifest->port(an);
         if (!p)
-          fail(doc, e, fmt::format("a port with name [{}] is found in the XML ({}) but not in the providedPorts() of its registered node type '{}'", an, node_desc, type_id));
+          fail(doc, e, fmt::format("a port with name [{}] is found in the XML ({}) but not in the providedPorts() of its registered node type '{}'", an, describe(), type_id));
         if (!blackboardKey(av, an) && p->type->strongly_typed && p->type->from_string) {
           try {
             p->type->from_string(av);
           } catch (const ConversionError& ex) {
-            fail(doc, e, fmt::format("{}: The port with name \"{}\" and value \"{}\" can not be converted to {} ({})", node_desc, an, av, p->type->name, ex.what()));
+            fail(doc, e, fmt::format("{}: The port with name \"{}\" and value \"{}\" can not be converted to {} ({})", describe(), an, av, p->type->name, ex.what()));
           }
         }
         port_values.emplace_back(an, av);
       } else if (isReservedAttribute(an)) {
-        conditionAttribute(config, an, av, doc, e, node_desc);
+        conditionAttribute(config, an, av, doc, e, describe());
       } else if (an != "_uid" && an != "_fullpath") {
         config.other_attributes.emplace_back(an, av);
       }
@@ -277,7 +288,7 @@ class TreeBuilder {
       if (!text && p.has_default && (p.direction != PortDirection::Output || blackboardKey(p.default_value, p.name))) text = &p.default_value;
       if (!text) {
         if (p.required)
-          fail(doc, e, fmt::format("{}: missing required input port [{}] ({})", node_desc, p.name, p.type->name));
+          fail(doc, e, fmt::format("{}: missing required input port [{}] ({})", describe(), p.name, p.type->name));
         continue;
       }
       PortBinding b;
@@ -289,7 +300,7 @@ class TreeBuilder {
         try {
           b.entry = &bb->createEntry(b.key, p.type);
         } catch (const Error& ex) {
-          fail(doc, e, fmt::format("{}: The creation of the tree failed because {}", node_desc, ex.what()));
+          fail(doc, e, fmt::format("{}: The creation of the tree failed because {}", describe(), ex.what()));
         }
       } else {
         b.literal = *text;
@@ -297,12 +308,11 @@ class TreeBuilder {
       config.ports.push_back(std::move(b));
     }
 
-    auto builder = f_.builders.find(type_id);
     std::unique_ptr<TreeNode> created;
     try {
-      created = builder->second(instance_name, std::move(config));
+      created = mit->second.builder(instance_name, std::move(config));
     } catch (const Error& ex) {
-      fail(doc, e, fmt::format("{}: {}", node_desc, ex.what()));
+      fail(doc, e, fmt::format("{}: {}", describe(), ex.what()));
     }
     if (created->registrationId().empty()) created->setRegistrationId(type_id);
     TreeNode* raw = created.get();
@@ -418,6 +428,7 @@ class TreeBuilder {
 
   BehaviorTreeFactory::Impl& f_;
   Tree& tree_;
+  std::vector<const NodeManifest*> kept_;
 };
 
 // ---- loading documents -------------------------------------------------------------------------
@@ -535,9 +546,8 @@ void BehaviorTreeFactory::registerBuilder(NodeManifest manifest, Builder builder
   for (const auto& p : manifest.ports)
     if (!isAllowedPortName(p.name)) throw Error(fmt::format("node type '{}': '{}' is not an allowed port name", manifest.id, p.name));
   const std::string id = manifest.id;
-  impl_->shared_manifests[id] = std::make_shared<const NodeManifest>(manifest);
+  impl_->registered[id] = Impl::Registered{std::make_shared<const NodeManifest>(manifest), std::move(builder)};
   impl_->manifests[id] = std::move(manifest);
-  impl_->builders[id] = std::move(builder);
 }
 
 void BehaviorTreeFactory::registerSimpleAction(const std::string& id, SimpleLeafNode::TickFunction f, PortsList ports) {
@@ -552,8 +562,7 @@ void BehaviorTreeFactory::registerSimpleCondition(const std::string& id, SimpleL
 
 void BehaviorTreeFactory::unregister(const std::string& id) {
   impl_->manifests.erase(id);
-  impl_->shared_manifests.erase(id);
-  impl_->builders.erase(id);
+  impl_->registered.erase(id);
 }
 
 void BehaviorTreeFactory::registerScriptingEnum(const std::string& name, std::int64_t value) { (*impl_->enums)[name] = value; }
