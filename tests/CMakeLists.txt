@@ -90,3 +90,19 @@ brigade_test(local_planner_in_sim_test SOURCES local_planner_in_sim_test.cpp DEP
 if(TARGET local_planner_in_sim_test)
   target_compile_definitions(local_planner_in_sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# brigade bt: the paper's missions validate; Nav2's trees load with their model; the docking
+# example is rejected as BT.CPP 4.10 rejects it; bad trees exit 1 naming file, line and node.
+set(MISSIONS ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/missions)
+foreach(robot m600 m210 siar)
+  brigade_cli_test(bt_validate_mission_${robot} EXIT 0 MATCH "valid: 5 trees" ARGS bt validate ${MISSIONS}/${robot}.xml)
+endforeach()
+brigade_cli_test(bt_validate_nav2_route_graph EXIT 0 REQUIRES bt/nav2/nav2_tree_nodes.xml MATCH "valid.: true"
+                 ARGS bt validate ${D}/bt/nav2/navigate_on_route_graph_w_recovery.xml --model ${D}/bt/nav2/nav2_tree_nodes.xml --json)
+brigade_cli_test(bt_validate_nav2_docking EXIT 1 REQUIRES bt/nav2/docking_application_example.xml
+                 MATCH "docking_application_example.xml:22: Node not recognized: inverter"
+                 ARGS bt validate ${D}/bt/nav2/docking_application_example.xml --model ${D}/bt/nav2/nav2_tree_nodes.xml)
+brigade_cli_test(bt_validate_missing_model EXIT 1 REQUIRES bt/nav2/follow_point.xml MATCH "follow_point.xml:[0-9]+: Node not recognized"
+                 ARGS bt validate ${D}/bt/nav2/follow_point.xml)
+brigade_cli_test(bt_validate_no_file EXIT 1 MATCH "nowhere.xml: cannot open the file" ARGS bt validate nowhere.xml)
+brigade_cli_test(bt_nodes EXIT 0 MATCH "<Condition ID=\"WaitForStart\"/>" ARGS bt nodes)

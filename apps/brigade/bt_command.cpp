@@ -4,16 +4,19 @@
 #include <fmt/format.h>
 
 #include "brigade/bt/factory.hpp"
+#include "brigade/tasks/task_nodes.hpp"
 #include "commands.hpp"
 
 namespace brigade::app {
 
 namespace {
 
-/// A factory with Brigade's node types (the built-ins for now) and the given models as stubs.
+/// A factory with Brigade's node types (the built-ins and the mission nodes, not connected to a
+/// robot) and the given models as stubs.
 std::unique_ptr<bt::BehaviorTreeFactory> makeFactory(const std::vector<std::string>& models) {
   auto f = std::make_unique<bt::BehaviorTreeFactory>();
-  for (const auto& m : models) f->registerStubsFromModelFile(m);
+  tasks::registerMissionNodes(*f, nullptr);
+  for (const auto& m : models) f->registerStubsFromModelFile(m, /*replace=*/true);
   return f;
 }
 
@@ -31,7 +34,7 @@ void addBtCommand(CLI::App& app, Action& action) {
   auto vo = std::make_shared<ValidateOptions>();
   auto* validate = bt->add_subcommand("validate", "Load a tree file (and its includes), create every tree in it and report the first error");
   validate->add_option("file", vo->file, "BehaviorTree.CPP v4 XML file")->required();
-  validate->add_option("--model", vo->models, "TreeNodesModel XML whose nodes are registered as stubs (repeatable)");
+  validate->add_option("--model", vo->models, "TreeNodesModel XML whose nodes are registered as stubs, replacing Brigade's own of the same name (repeatable)");
   validate->add_flag("--json", vo->json, "print the result as JSON");
   validate->callback([vo, &action] {
     action = [vo] {

@@ -567,7 +567,7 @@ void BehaviorTreeFactory::unregister(const std::string& id) {
 
 void BehaviorTreeFactory::registerScriptingEnum(const std::string& name, std::int64_t value) { (*impl_->enums)[name] = value; }
 
-std::size_t BehaviorTreeFactory::registerStubsFromModel(const std::string& text, const std::string& source) {
+std::size_t BehaviorTreeFactory::registerStubsFromModel(const std::string& text, const std::string& source, bool replace) {
   xml::XMLDocument doc;
   if (doc.Parse(text.c_str(), text.size()) != xml::XML_SUCCESS)
     throw TreeError(fmt::format("{}:{}: Error parsing the XML: {}", source, doc.ErrorLineNum(), doc.ErrorStr()));
@@ -580,7 +580,8 @@ std::size_t BehaviorTreeFactory::registerStubsFromModel(const std::string& text,
     if (!kind) throw TreeError(fmt::format("{}:{}: <{}> is not a node kind (Action, Condition, Control, Decorator, SubTree)", source, m->GetLineNum(), m->Name()));
     const char* id = m->Attribute("ID");
     if (!id) throw TreeError(fmt::format("{}:{}: The attribute [ID] is mandatory", source, m->GetLineNum()));
-    if (*kind == NodeKind::SubTree || impl_->manifests.count(id)) continue;
+    if (*kind == NodeKind::SubTree) continue;
+    if (auto existing = impl_->manifests.find(id); existing != impl_->manifests.end() && (existing->second.builtin || !replace)) continue;
     NodeManifest manifest;
     manifest.kind = *kind;
     manifest.id = id;
@@ -608,7 +609,9 @@ std::size_t BehaviorTreeFactory::registerStubsFromModel(const std::string& text,
   return added;
 }
 
-std::size_t BehaviorTreeFactory::registerStubsFromModelFile(const std::filesystem::path& path) { return registerStubsFromModel(readFile(path), path.string()); }
+std::size_t BehaviorTreeFactory::registerStubsFromModelFile(const std::filesystem::path& path, bool replace) {
+  return registerStubsFromModel(readFile(path), path.string(), replace);
+}
 
 void BehaviorTreeFactory::registerBehaviorTreeFromFile(const std::filesystem::path& path) {
   auto d = std::make_unique<LoadedDocument>();

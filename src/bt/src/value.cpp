@@ -226,12 +226,13 @@ TypeRef millisecondsType() {
 }
 
 Eigen::Vector3d vector3FromString(std::string_view s) {
-  // BT.CPP's convention for composite literals: fields separated by ';' ("1.5;2;0").
+  // BT.CPP's convention for composite literals: fields separated by ';' ("1.5;2;0"); commas
+  // are accepted too ("1.5, 2, 0").
   Eigen::Vector3d v;
   std::size_t field = 0;
   std::string_view rest = s;
   while (true) {
-    const auto semi = rest.find(';');
+    const auto semi = rest.find_first_of(";,");
     const std::string_view part = rest.substr(0, semi);
     if (field >= 3) throw ConversionError(fmt::format("'{}' is not a position: expected x;y;z", s));
     v[static_cast<Eigen::Index>(field++)] = parseReal(part);

@@ -40,12 +40,13 @@ class BehaviorTreeFactory {
   void registerNodeType(const std::string& id, std::string description = {});
   void registerSimpleAction(const std::string& id, SimpleLeafNode::TickFunction f, PortsList ports = {});
   void registerSimpleCondition(const std::string& id, SimpleLeafNode::TickFunction f, PortsList ports = {});
-  /// Registers every node of a TreeNodesModel that is not registered yet as a stub (actions and
-  /// conditions return SUCCESS, decorators pass their child's status on, controls act as a
-  /// Sequence), with the model's ports; returns how many were added. `source` names the file
-  /// in messages.
-  std::size_t registerStubsFromModel(const std::string& xml, const std::string& source = "<model>");
-  std::size_t registerStubsFromModelFile(const std::filesystem::path& path);
+  /// Registers every node of a TreeNodesModel as a stub (actions and conditions return SUCCESS,
+  /// decorators pass their child's status on, controls act as a Sequence), with the model's
+  /// ports; returns how many were added. Built-in nodes are never replaced; other registered
+  /// nodes only with `replace` (a model to validate against, e.g. Nav2's FollowPath over ours).
+  /// `source` names the file in messages.
+  std::size_t registerStubsFromModel(const std::string& xml, const std::string& source = "<model>", bool replace = false);
+  std::size_t registerStubsFromModelFile(const std::filesystem::path& path, bool replace = false);
   void registerScriptingEnum(const std::string& name, std::int64_t value);
   void unregister(const std::string& id);
 

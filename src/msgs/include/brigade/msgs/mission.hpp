@@ -50,4 +50,21 @@ struct MissionCommand {
   std::string tree_id;        ///< main tree to run; empty: the file's main_tree_to_execute
 };
 
+/// The mission-execution service of a robot, an action on "<robot>/mission": the goal loads a
+/// tree and runs it, feedback reports it, cancelling stops it.
+struct MissionGoal {
+  std::string tree_file;  ///< BehaviorTree.CPP v4 XML (or tree_xml, when set)
+  std::string tree_xml;
+  std::string tree_id;    ///< empty: the file's main_tree_to_execute
+};
+struct MissionFeedback {
+  std::string tree_id;
+  std::string running_node;  ///< the deepest RUNNING node
+  std::uint64_t ticks = 0;
+};
+struct MissionResult {
+  std::string status;  ///< "SUCCESS", "FAILURE" or "HALTED"
+  std::string message;
+};
+
 }  // namespace brigade::msgs

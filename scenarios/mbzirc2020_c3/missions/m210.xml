@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<!-- An M210 (water): the tower's east facade, then home and land. -->
+<root BTCPP_format="4" main_tree_to_execute="M210Mission">
+  <include path="common.xml"/>
+  <BehaviorTree ID="M210Mission">
+    <Sequence name="m210">
+      <WaitForStart name="wait_for_clearance"/>
+      <TakeOff height="4.0"/>
+      <ForceSuccess>
+        <SubTree ID="FacadeMission" name="east_facade"
+                 facade_path="13.5,1,2.5 | 13.5,10,2.5 | 13.5,10,7.5 | 13.5,1,7.5 | 13.5,1,12.5 | 13.5,10,12.5" standoff="2.5;0;0" facing="3.14159"/>
+      </ForceSuccess>
+      <SubTree ID="GotoAndLand" name="home" home="-1;-12;4"/>
+    </Sequence>
+  </BehaviorTree>
+</root>

@@ -1,0 +1,69 @@
+#pragma once
+// A robot's mission-execution service (Section 6): an action on "<robot>/mission" whose goal
+// loads a behaviour tree and runs it on board, ticked at a fixed rate on the Bus's clock;
+// feedback names the running node; cancelling halts the tree (preempting its running task).
+// A tree that does not load is not accepted, with the loader's message. Each run can be
+// logged to <log_dir>/<robot>.btlog for Groot2.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "brigade/bt/factory.hpp"
+#include "brigade/bt/file_logger.hpp"
+#include "brigade/comm/action.hpp"
+#include "brigade/msgs/mission.hpp"
+#include "brigade/tasks/task_nodes.hpp"
+
+namespace brigade::tasks {
+
+struct MissionExecutorParams {
+  double tick_hz = 10;                ///< the paper's executive ran its trees at 10 Hz
+  std::filesystem::path log_dir;      ///< empty: no .btlog
+};
+
+class MissionExecutor {
+ public:
+  MissionExecutor(comm::Bus& bus, std::string robot, MissionExecutorParams params = {});
+  ~MissionExecutor();
+  MissionExecutor(const MissionExecutor&) = delete;
+  MissionExecutor& operator=(const MissionExecutor&) = delete;
+
+  /// The factory the trees are made with: the built-ins and the mission nodes; add a robot's
+  /// own nodes here before the first goal.
+  bt::BehaviorTreeFactory& factory() { return factory_; }
+  RobotTaskClients& clients() { return clients_; }
+  const bt::Tree* tree() const { return tree_ ? &*tree_ : nullptr; }
+  bool running() const { return static_cast<bool>(goal_); }
+  std::uint64_t ticks() const { return ticks_; }
+
+ private:
+  class BusClock final : public Clock {
+   public:
+    explicit BusClock(comm::Bus& bus) : bus_(bus) {}
+    Time now() const override { return bus_.now(); }
+
+   private:
+    comm::Bus& bus_;
+  };
+  using Server = comm::ActionServer<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult>;
+  bool onGoal(Server::HandlePtr h);
+  void onCancel(Server::HandlePtr h);
+  void tick(std::uint64_t generation);
+  std::string runningNode() const;
+
+  comm::Bus& bus_;
+  std::string robot_;
+  MissionExecutorParams params_;
+  BusClock clock_;
+  bt::BehaviorTreeFactory factory_;
+  RobotTaskClients clients_;
+  std::optional<bt::Tree> tree_;
+  std::unique_ptr<bt::FileLogger> log_;
+  Server::HandlePtr goal_;
+  std::uint64_t generation_ = 0, ticks_ = 0;
+  std::shared_ptr<bool> alive_;
+  std::unique_ptr<Server> server_;
+};
+
+}  // namespace brigade::tasks

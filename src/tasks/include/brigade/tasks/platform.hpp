@@ -1,0 +1,29 @@
+#pragma once
+// What the motion tasks need from a robot: its localized state and its command outputs. The
+// robot module implements it over the Bus (localization in, R/cmd_vel and R/flight_mode out).
+
+#include <Eigen/Geometry>
+
+#include "brigade/core/time.hpp"
+#include "brigade/msgs/navigation.hpp"
+
+namespace brigade::tasks {
+
+struct PlatformState {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< localized, map frame
+  Time stamp;
+  bool localized = false;  ///< a pose estimate is available and recent
+  bool airborne = false;   ///< UAVs: flying (off the ground, autopilot in the air)
+};
+
+class Platform {
+ public:
+  virtual ~Platform() = default;
+  virtual bool isUav() const = 0;
+  virtual PlatformState state() const = 0;
+  virtual void sendVelocity(const msgs::VelocityCommand& command) = 0;
+  /// UAVs: the autopilot's own take-off and landing.
+  virtual void sendFlightMode(msgs::FlightModeCommand::Action action) = 0;
+};
+
+}  // namespace brigade::tasks

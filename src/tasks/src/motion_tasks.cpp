@@ -1,0 +1,215 @@
+#include "brigade/tasks/motion_tasks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace brigade::tasks {
+
+namespace {
+msgs::VelocityCommand stopCommand(Time now) {
+  msgs::VelocityCommand c;
+  c.header.stamp = now;
+  c.header.frame_id = "map";
+  return c;
+}
+}  // namespace
+
+// ---- TakeOff -------------------------------------------------------------------------------------
+
+std::string TakeOffTask::check(const TakeOffGoal& goal) {
+  if (!platform_.isUav()) return "TakeOff: this robot does not fly";
+  if (!(goal.height_m > 0.5 && goal.height_m <= 30)) return fmt::format("TakeOff: height {} m is outside (0.5, 30] m", goal.height_m);
+  const PlatformState s = platform_.state();
+  if (!s.localized) return "TakeOff: not ready: no pose estimate yet";
+  if (s.airborne) return "TakeOff: already airborne";
+  return {};
+}
+
+void TakeOffTask::start(const TakeOffGoal& goal, Time now) {
+  const PlatformState s = platform_.state();
+  ground_z_ = s.pose.translation().z();
+  target_z_ = ground_z_ + goal.height_m;
+  started_ = now;
+  commanded_climb_ = false;
+  platform_.sendFlightMode(msgs::FlightModeCommand::Action::TakeOff);
+}
+
+TaskStep TakeOffTask::step(Time now, TakeOffFeedback& feedback, TakeOffResult& result) {
+  const PlatformState s = platform_.state();
+  const double z = s.pose.translation().z();
+  feedback.height_m = result.height_m = z - ground_z_;
+  if (toSeconds(now - started_) > params_.takeoff_timeout_s) {
+    platform_.sendVelocity(stopCommand(now));
+    result.message = fmt::format("TakeOff: {:.1f} m of {:.1f} m after {:.0f} s", z - ground_z_, target_z_ - ground_z_, params_.takeoff_timeout_s);
+    return TaskStep::Aborted;
+  }
+  if (!s.airborne) return TaskStep::Running;  // the autopilot's own take-off first
+  if (std::abs(target_z_ - z) < params_.takeoff_tolerance_m) {
+    platform_.sendVelocity(stopCommand(now));
+    return TaskStep::Succeeded;
+  }
+  msgs::VelocityCommand c = stopCommand(now);
+  c.linear.z() = std::clamp(target_z_ - z, -1.0, 1.0);
+  platform_.sendVelocity(c);
+  commanded_climb_ = true;
+  return TaskStep::Running;
+}
+
+void TakeOffTask::stop(TakeOffResult& result) {
+  const PlatformState s = platform_.state();
+  result.height_m = s.pose.translation().z() - ground_z_;
+  platform_.sendVelocity(stopCommand(s.stamp));
+}
+
+// ---- Land ----------------------------------------------------------------------------------------
+
+std::string LandTask::check(const LandGoal&) {
+  if (!platform_.isUav()) return "Land: this robot does not fly";
+  if (!platform_.state().airborne) return "Land: already on the ground";
+  return {};
+}
+
+void LandTask::start(const LandGoal&, Time now) {
+  started_ = now;
+  platform_.sendVelocity(stopCommand(now));
+  platform_.sendFlightMode(msgs::FlightModeCommand::Action::Land);
+}
+
+TaskStep LandTask::step(Time now, LandFeedback& feedback, LandResult& result) {
+  const PlatformState s = platform_.state();
+  feedback.height_m = s.pose.translation().z();
+  if (!s.airborne) return TaskStep::Succeeded;
+  if (toSeconds(now - started_) > params_.land_timeout_s) {
+    result.message = fmt::format("Land: still airborne after {:.0f} s", params_.land_timeout_s);
+    return TaskStep::Aborted;
+  }
+  return TaskStep::Running;
+}
+
+void LandTask::stop(LandResult& result) { result.message = "landing cannot be undone; the autopilot goes on"; }
+
+// ---- GoToGoal ------------------------------------------------------------------------------------
+
+GoToGoalTask::GoToGoalTask(Platform& platform, planning::GlobalPlanner& planner, control::UavTrackerParams uav, control::PurePursuitParams ugv,
+                           MotionTaskParams params)
+    : platform_(platform), planner_(planner), uav_(uav), ugv_(ugv), params_(params) {}
+
+std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
+  const PlatformState s = platform_.state();
+  if (!s.localized) return "GoToGoal: not ready: no pose estimate yet";
+  if (platform_.isUav() && !s.airborne) return "GoToGoal: not airborne (take off first)";
+  if (!goal.waypoint.allFinite()) return "GoToGoal: the waypoint is not finite";
+  Eigen::Vector3d to = goal.waypoint;
+  if (!platform_.isUav()) to.z() = s.pose.translation().z();
+  planned_ = planner_.plan(s.pose.translation(), to);
+  if (!planned_.found) return "GoToGoal: no path: " + planned_.failure;
+  return {};
+}
+
+void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
+  goal_ = goal;
+  if (platform_.isUav()) uav_.setPath(planned_.points, goal.yaw);
+  else ugv_.setPath(planned_.points);
+  last_step_ = last_progress_ = now;
+  last_position_ = platform_.state().pose.translation();
+  best_remaining_ = planned_.length_m;
+  travelled_ = 0;
+}
+
+TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult& result) {
+  const PlatformState s = platform_.state();
+  const Eigen::Vector3d p = s.pose.translation();
+  travelled_ += (p - last_position_).norm();
+  last_position_ = p;
+  const double dt = std::max(1e-3, toSeconds(now - last_step_));
+  last_step_ = now;
+  const control::TrackerOutput out = platform_.isUav() ? uav_.compute(s.pose, dt, now) : ugv_.compute(s.pose, now);
+  Eigen::Vector3d to_goal = goal_.waypoint - p;
+  if (!platform_.isUav()) to_goal.z() = 0;
+  const double remaining = to_goal.norm();
+  feedback.position = result.position = p;
+  feedback.remaining_m = remaining;
+  result.travelled_m = travelled_;
+  if (out.status == control::TrackingStatus::GoalReached || remaining < goal_.tolerance_m) {
+    platform_.sendVelocity(stopCommand(now));
+    return TaskStep::Succeeded;
+  }
+  if (remaining < best_remaining_ - 0.2) {
+    best_remaining_ = remaining;
+    last_progress_ = now;
+  } else if (toSeconds(now - last_progress_) > params_.stall_timeout_s) {
+    platform_.sendVelocity(stopCommand(now));
+    result.message = fmt::format("GoToGoal: no progress for {:.0f} s, {:.1f} m from the goal", params_.stall_timeout_s, remaining);
+    return TaskStep::Aborted;
+  }
+  platform_.sendVelocity(out.command);
+  return TaskStep::Running;
+}
+
+void GoToGoalTask::stop(GoToGoalResult& result) {
+  const PlatformState s = platform_.state();
+  result.position = s.pose.translation();
+  result.travelled_m = travelled_;
+  platform_.sendVelocity(stopCommand(s.stamp));
+}
+
+// ---- FollowPath ----------------------------------------------------------------------------------
+
+std::string FollowPathTask::check(const FollowPathGoal& goal) {
+  if (goal.waypoints.empty()) return "FollowPath: no waypoints";
+  GoToGoalGoal first;
+  first.waypoint = goal.waypoints.front();
+  first.tolerance_m = goal.tolerance_m;
+  return go_to_.check(first);
+}
+
+bool FollowPathTask::startLeg(Time now, std::string& why) {
+  GoToGoalGoal g;
+  g.waypoint = goal_.waypoints[next_];
+  g.tolerance_m = goal_.tolerance_m;
+  why = go_to_.check(g);
+  if (!why.empty()) return false;
+  go_to_.start(g, now);
+  return true;
+}
+
+void FollowPathTask::start(const FollowPathGoal& goal, Time now) {
+  goal_ = goal;
+  next_ = 0;
+  GoToGoalGoal g;
+  g.waypoint = goal_.waypoints.front();
+  g.tolerance_m = goal_.tolerance_m;
+  go_to_.start(g, now);  // check() planned the first leg
+}
+
+TaskStep FollowPathTask::step(Time now, FollowPathFeedback& feedback, FollowPathResult& result) {
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  const TaskStep s = go_to_.step(now, f, r);
+  feedback.next_waypoint = next_;
+  feedback.position = f.position;
+  result.reached = next_;
+  if (s == TaskStep::Aborted) {
+    result.message = fmt::format("FollowPath: waypoint {}: {}", next_, r.message);
+    return s;
+  }
+  if (s == TaskStep::Running) return s;
+  result.reached = ++next_;
+  if (next_ == goal_.waypoints.size()) return TaskStep::Succeeded;
+  std::string why;
+  if (!startLeg(now, why)) {
+    result.message = fmt::format("FollowPath: waypoint {}: {}", next_, why);
+    return TaskStep::Aborted;
+  }
+  return TaskStep::Running;
+}
+
+void FollowPathTask::stop(FollowPathResult& result) {
+  GoToGoalResult r;
+  go_to_.stop(r);
+  result.reached = next_;
+}
+
+}  // namespace brigade::tasks
