@@ -185,6 +185,19 @@ TEST_F(ControlTest, TryCatchWithCatchOnHaltRunsTheCatchWhenHalted) {
   EXPECT_EQ(leaf("cleanup").ticks, 1);
 }
 
+TEST_F(ControlTest, AsyncSequenceYieldsAfterEachChildAndTickOnceCarriesOn) {
+  auto t = make(R"(<AsyncSequence><Leaf id="a"/><Leaf id="b"/><Leaf id="c"/></AsyncSequence>)");
+  EXPECT_EQ(t.tickExactlyOnce(), NodeStatus::Running);
+  EXPECT_EQ(leaf("a").ticks, 1);
+  EXPECT_EQ(leaf("b").ticks, 0);
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Success);  // the wake-ups tick b and c within this call
+  EXPECT_EQ(leaf("c").ticks, 1);
+  auto f = make(R"(<AsyncFallback><Cond id="no"/><Leaf id="d"/></AsyncFallback>)");
+  leaf("no").result = NodeStatus::Failure;
+  EXPECT_EQ(f.tickExactlyOnce(), NodeStatus::Running);
+  EXPECT_EQ(f.tickExactlyOnce(), NodeStatus::Success);
+}
+
 TEST_F(ControlTest, AllChildrenSkippedMakesTheParentSkipped) {
   auto t = make(R"(<Sequence _skipIf="false"><AlwaysSuccess _skipIf="true"/><AlwaysFailure _skipIf="true"/></Sequence>)");
   EXPECT_EQ(t.tickOnce(), NodeStatus::Skipped);
