@@ -106,3 +106,8 @@ brigade_cli_test(bt_validate_missing_model EXIT 1 REQUIRES bt/nav2/follow_point.
                  ARGS bt validate ${D}/bt/nav2/follow_point.xml)
 brigade_cli_test(bt_validate_no_file EXIT 1 MATCH "nowhere.xml: cannot open the file" ARGS bt validate nowhere.xml)
 brigade_cli_test(bt_nodes EXIT 0 MATCH "<Condition ID=\"WaitForStart\"/>" ARGS bt nodes)
+
+brigade_test(missions_test SOURCES missions_test.cpp DEPS brigade::tasks LABELS integration)
+if(TARGET missions_test)
+  target_compile_definitions(missions_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
