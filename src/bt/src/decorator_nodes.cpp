@@ -2,6 +2,8 @@
 // checked when the node is ticked: a timed-out child is halted at the first tick after the
 // deadline, where BT.CPP's timer thread halts it at the deadline itself.
 
+#include <deque>
+
 #include <fmt/format.h>
 
 #include "brigade/bt/factory.hpp"
@@ -261,6 +263,123 @@ class PreconditionNode : public DecoratorNode {
   bool running_ = false;
 };
 
+/// LoopInt/LoopBool/LoopDouble/LoopString: pops the next value of `queue` into `value` and ticks
+/// the child, RUNNING after each value; when the queue is empty, `if_empty`. A literal queue is
+/// "a;b;c"; an entry may hold such a string, a std::vector<T> or a shared std::deque<T> (which
+/// the loop consumes, as BT.CPP's SharedQueue).
+template <class T>
+class QueueLoopNode : public DecoratorNode {
+ public:
+  QueueLoopNode(const std::string& name, NodeConfig config) : DecoratorNode(name, std::move(config)) {
+    if (const PortBinding* b = binding("queue"); b && b->key.empty()) static_queue_ = parse(b->literal);
+  }
+  static PortsList providedPorts() {
+    return {required(BidirectionalPort("queue")), InputPort<NodeStatus>("if_empty", "SUCCESS", "Status to return if queue is empty: SUCCESS, FAILURE, SKIPPED"),
+            OutputPort<T>("value")};
+  }
+
+ protected:
+  NodeStatus tick() override {
+    bool popped = false;
+    if (status() == NodeStatus::Idle) {
+      child_running_ = false;
+      queue_.reset();
+      if (static_queue_) queue_ = std::make_shared<std::deque<T>>(*static_queue_);
+    }
+    if (!child_running_) {
+      if (!static_queue_) load();
+      if (queue_ && !queue_->empty()) {
+        T v = std::move(queue_->front());
+        queue_->pop_front();
+        popped = true;
+        setOutput("value", v);
+      }
+    }
+    if (!popped && !child_running_) return getInput<NodeStatus>("if_empty").value();
+    if (status() == NodeStatus::Idle) setStatus(NodeStatus::Running);
+    const NodeStatus s = child()->executeTick();
+    child_running_ = s == NodeStatus::Running;
+    if (isCompleted(s)) resetChild();
+    return s == NodeStatus::Failure ? NodeStatus::Failure : NodeStatus::Running;
+  }
+  void halt() override {
+    child_running_ = false;
+    DecoratorNode::halt();
+  }
+
+ private:
+  static std::shared_ptr<std::deque<T>> parse(std::string_view text) {
+    auto out = std::make_shared<std::deque<T>>();
+    std::size_t start = 0;
+    while (start <= text.size() && !text.empty()) {
+      const std::size_t end = std::min(text.find(';', start), text.size());
+      out->push_back(valueAs<T>(Value(std::string(text.substr(start, end - start)))));
+      start = end + 1;
+    }
+    return out;
+  }
+  void load() {
+    const PortBinding* b = binding("queue");
+    const Blackboard::Entry* e = b ? (b->entry ? b->entry : config().blackboard->getEntry(b->key)) : nullptr;
+    if (!e || e->value.empty()) return;
+    const Value& v = e->value;
+    if (v.kind() == Value::Kind::Other) {
+      if (const auto* shared = std::any_cast<std::shared_ptr<std::deque<T>>>(&v.asObject())) {
+        queue_ = *shared;  // consumed in place, as BT.CPP's SharedQueue
+        return;
+      }
+      if (!queue_)
+        if (const auto* vec = std::any_cast<std::vector<T>>(&v.asObject())) queue_ = std::make_shared<std::deque<T>>(vec->begin(), vec->end());
+      if (queue_) return;
+    } else if (v.isString()) {
+      if (!queue_) queue_ = parse(v.asString());
+      return;
+    }
+    if (!queue_) throw Error(fmt::format("node [{}]: port 'queue' must contain a shared deque, a vector or a string", name()));
+  }
+  bool child_running_ = false;
+  std::shared_ptr<std::deque<T>> static_queue_, queue_;
+};
+
+/// SkipUnlessUpdated / WaitValueUpdate: tick the child only when `entry` was written since the
+/// last time (else SKIPPED, or RUNNING); a running child is ticked to completion.
+class EntryUpdatedDecorator : public DecoratorNode {
+ public:
+  EntryUpdatedDecorator(const std::string& name, NodeConfig config, NodeStatus if_not_updated) : DecoratorNode(name, std::move(config)), if_not_(if_not_updated) {
+    const PortBinding* b = binding("entry");
+    if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", this->name()));
+    key_ = b->key.empty() ? b->literal : b->key;
+  }
+  static PortsList providedPorts() { return {required(InputPort("entry", "Entry to check"))}; }
+
+ protected:
+  NodeStatus tick() override {
+    if (running_) {
+      const NodeStatus s = child()->executeTick();
+      running_ = s == NodeStatus::Running;
+      return s;
+    }
+    const Blackboard::Entry* e = config().blackboard->getEntry(key_);
+    if (!e) return if_not_;
+    const std::uint64_t previous = seen_;
+    seen_ = e->sequence_id;
+    if (previous == seen_) return if_not_;
+    const NodeStatus s = child()->executeTick();
+    running_ = s == NodeStatus::Running;
+    return s;
+  }
+  void halt() override {
+    running_ = false;
+    DecoratorNode::halt();
+  }
+
+ private:
+  NodeStatus if_not_;
+  std::string key_;
+  std::uint64_t seen_ = 0;
+  bool running_ = false;
+};
+
 class SubTreeNode : public DecoratorNode {
  public:
   SubTreeNode(const std::string& name, NodeConfig config, std::string id) : DecoratorNode(name, std::move(config)), id_(std::move(id)) {}
@@ -315,6 +434,15 @@ void registerDecoratorNodes(BehaviorTreeFactory& f) {
   add(f, "Timeout", TimeoutNode::providedPorts(), "Halts the child after msec", [](const S& n, C c) { return std::make_unique<TimeoutNode>(n, std::move(c)); });
   add(f, "Delay", DelayNode::providedPorts(), "Ticks the child after delay_msec", [](const S& n, C c) { return std::make_unique<DelayNode>(n, std::move(c)); });
   add(f, "RunOnce", RunOnceNode::providedPorts(), "Ticks the child until it completes once", [](const S& n, C c) { return std::make_unique<RunOnceNode>(n, std::move(c)); });
+  add(f, "LoopInt", QueueLoopNode<int>::providedPorts(), "Ticks the child once per value of a queue", [](const S& n, C c) { return std::make_unique<QueueLoopNode<int>>(n, std::move(c)); });
+  add(f, "LoopBool", QueueLoopNode<bool>::providedPorts(), "Ticks the child once per value of a queue", [](const S& n, C c) { return std::make_unique<QueueLoopNode<bool>>(n, std::move(c)); });
+  add(f, "LoopDouble", QueueLoopNode<double>::providedPorts(), "Ticks the child once per value of a queue", [](const S& n, C c) { return std::make_unique<QueueLoopNode<double>>(n, std::move(c)); });
+  add(f, "LoopString", QueueLoopNode<std::string>::providedPorts(), "Ticks the child once per value of a queue",
+      [](const S& n, C c) { return std::make_unique<QueueLoopNode<std::string>>(n, std::move(c)); });
+  add(f, "SkipUnlessUpdated", EntryUpdatedDecorator::providedPorts(), "Ticks the child only when the entry was written (else SKIPPED)",
+      [](const S& n, C c) { return std::make_unique<EntryUpdatedDecorator>(n, std::move(c), NodeStatus::Skipped); });
+  add(f, "WaitValueUpdate", EntryUpdatedDecorator::providedPorts(), "RUNNING until the entry is written, then ticks the child",
+      [](const S& n, C c) { return std::make_unique<EntryUpdatedDecorator>(n, std::move(c), NodeStatus::Running); });
   add(f, "Precondition", PreconditionNode::providedPorts(), "Ticks the child when the script holds", [](const S& n, C c) { return std::make_unique<PreconditionNode>(n, std::move(c)); });
 }
 

@@ -109,6 +109,30 @@ class ScriptNode : public TreeNode {
   Script script_;
 };
 
+/// WasEntryUpdated: SUCCESS when `entry` was written since this node last looked.
+class EntryUpdatedNode : public SyncActionNode {
+ public:
+  EntryUpdatedNode(const std::string& name, NodeConfig config) : SyncActionNode(name, std::move(config)) {
+    const PortBinding* b = binding("entry");
+    if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", this->name()));
+    key_ = b->key.empty() ? b->literal : b->key;
+  }
+  static PortsList providedPorts() { return {required(InputPort("entry", "Entry to check"))}; }
+
+ protected:
+  NodeStatus tick() override {
+    const Blackboard::Entry* e = config().blackboard->getEntry(key_);
+    if (!e) return NodeStatus::Failure;
+    const std::uint64_t previous = seen_;
+    seen_ = e->sequence_id;
+    return previous != seen_ ? NodeStatus::Success : NodeStatus::Failure;
+  }
+
+ private:
+  std::string key_;
+  std::uint64_t seen_ = 0;
+};
+
 void add(BehaviorTreeFactory& f, NodeKind kind, const std::string& id, PortsList ports, std::string description, BehaviorTreeFactory::Builder make) {
   NodeManifest m;
   m.kind = kind;
@@ -132,6 +156,8 @@ void registerLeafNodes(BehaviorTreeFactory& f) {
   add(f, NodeKind::Action, "AlwaysFailure", {}, "Returns FAILURE", [](const S& n, C c) { return std::make_unique<ConstantNode>(n, std::move(c), NodeStatus::Failure); });
   add(f, NodeKind::Action, "SetBlackboard", SetBlackboardNode::providedPorts(), "Writes a value into a blackboard entry",
       [](const S& n, C c) { return std::make_unique<SetBlackboardNode>(n, std::move(c)); });
+  add(f, NodeKind::Action, "WasEntryUpdated", EntryUpdatedNode::providedPorts(), "SUCCESS when the entry was written since the last tick",
+      [](const S& n, C c) { return std::make_unique<EntryUpdatedNode>(n, std::move(c)); });
   add(f, NodeKind::Action, "Sleep", SleepNode::providedPorts(), "RUNNING for msec of tree time", [](const S& n, C c) { return std::make_unique<SleepNode>(n, std::move(c)); });
   add(f, NodeKind::Action, "Script", ScriptNode::ports(false), "Runs a script; SUCCESS", [](const S& n, C c) { return std::make_unique<ScriptNode>(n, std::move(c), false); });
   add(f, NodeKind::Condition, "ScriptCondition", ScriptNode::ports(true), "SUCCESS when the script holds",

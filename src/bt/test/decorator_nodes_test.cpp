@@ -2,6 +2,8 @@
 // on a simulated clock for the timed ones.
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include "bt_test_nodes.hpp"
 
 namespace brigade::bt {
@@ -160,6 +162,40 @@ TEST_F(DecoratorTest, SetBlackboardConvertsToTheEntryType) {
                    <Repeat num_cycles="{answer}"><AlwaysSuccess/></Repeat></Sequence>)");
   EXPECT_EQ(t.tickOnce(), NodeStatus::Success);
   EXPECT_EQ(t.rootBlackboard()->get<int>("copy"), 42);
+}
+
+TEST_F(DecoratorTest, LoopNodesPopOneValuePerTick) {
+  auto t = make(R"(<Sequence><Script code="sum := 0.0"/><LoopDouble queue="1.5;2;3.5" value="{v}"><Script code="sum += v"/></LoopDouble></Sequence>)");
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Running);
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Running);
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Running);
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Success);  // the empty queue: if_empty
+  EXPECT_DOUBLE_EQ(*t.rootBlackboard()->get<double>("sum"), 7.0);
+  auto shared = std::make_shared<std::deque<std::string>>(std::deque<std::string>{"a", "b"});
+  auto t2 = make(R"(<LoopString queue="{names}" value="{name}" if_empty="FAILURE"><AlwaysSuccess/></LoopString>)");
+  t2.rootBlackboard()->set("names", Value::object(std::any(shared)));
+  EXPECT_EQ(t2.tickOnce(), NodeStatus::Running);
+  EXPECT_EQ(shared->size(), 1u);  // consumed in place, as BT.CPP's SharedQueue
+  EXPECT_EQ(t2.tickOnce(), NodeStatus::Running);
+  EXPECT_EQ(t2.tickOnce(), NodeStatus::Failure);
+  EXPECT_EQ(t2.rootBlackboard()->get<std::string>("name"), "b");
+  auto empty = make(R"(<LoopInt queue="{nothing}" if_empty="SKIPPED"><AlwaysFailure/></LoopInt>)");
+  EXPECT_EQ(empty.tickOnce(), NodeStatus::Skipped);
+}
+
+TEST_F(DecoratorTest, EntryUpdatedNodes) {
+  auto t = make(R"(<Sequence><SkipUnlessUpdated entry="{goal}"><Leaf id="plan"/></SkipUnlessUpdated><WasEntryUpdated entry="goal"/></Sequence>)");
+  auto bb = t.rootBlackboard();
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Failure);  // never written: skipped, then not updated
+  bb->set("goal", Value(1.0));
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Success);
+  EXPECT_EQ(leaf("plan").ticks, 1);
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Failure);
+  EXPECT_EQ(leaf("plan").ticks, 1);
+  auto w = make(R"(<WaitValueUpdate entry="{x}"><AlwaysSuccess/></WaitValueUpdate>)");
+  EXPECT_EQ(w.tickOnce(), NodeStatus::Running);
+  w.rootBlackboard()->set("x", Value(2.0));
+  EXPECT_EQ(w.tickOnce(), NodeStatus::Success);
 }
 
 }  // namespace
