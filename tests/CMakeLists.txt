@@ -111,3 +111,7 @@ brigade_test(missions_test SOURCES missions_test.cpp DEPS brigade::tasks LABELS 
 if(TARGET missions_test)
   target_compile_definitions(missions_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_script.xml "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Sequence>\n<Script code=\"x := (1 +\"/>\n</Sequence>\n</BehaviorTree>\n</root>\n")
+brigade_cli_test(bt_validate_bad_script EXIT 1 MATCH "bad_script.xml:4: <Script>: Expected operand" ARGS bt validate ${CMAKE_CURRENT_BINARY_DIR}/bad_script.xml)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_xml.xml "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Sequence>\n</BehaviorTree>\n")
+brigade_cli_test(bt_validate_bad_xml EXIT 1 MATCH "bad_xml.xml:[0-9]+: Error parsing the XML" ARGS bt validate ${CMAKE_CURRENT_BINARY_DIR}/bad_xml.xml)

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "brigade/comm/in_process_network.hpp"
+#include "brigade/testing/testing.hpp"
 #include "brigade/tasks/mission_executor.hpp"
 #include "brigade/tasks/task_server.hpp"
 
@@ -89,11 +90,13 @@ struct Team : ::testing::Test {
   TaskServer<FireDetection3DGoal, FireDetection3DFeedback, FireDetection3DResult> s5{robot, taskAction("m600", "fire_detection_3d"), detect, 10};
   TaskServer<FireExtinguishGoal, FireExtinguishFeedback, FireExtinguishResult> s6{robot, taskAction("m600", "fire_extinguish"), extinguish, 10};
 
+  std::filesystem::path log_dir;
+
   /// Runs `mission` on the robot's executor, gives the go after 1 s; returns the final state.
   /// Exploration paths never end on their own: detection decides.
   comm::GoalState run(const std::string& mission) {
     follow.steps = 100000;
-    MissionExecutor exec(robot, "m600");
+    MissionExecutor exec(robot, "m600", MissionExecutorParams{10.0, log_dir});
     comm::ActionClient<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult> client(station, "m600/mission");
     std::optional<comm::GoalState> final_state;
     comm::ActionClient<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult>::Callbacks cb;
@@ -136,6 +139,26 @@ TEST_F(Team, AFailedSubMissionDoesNotStopTheNext) {
   EXPECT_EQ(journal.entries.back(), "land");
   EXPECT_EQ(std::count(journal.entries.begin(), journal.entries.end(), "fire_detection"), 2);
   EXPECT_EQ(std::count_if(journal.entries.begin(), journal.entries.end(), [](const std::string& e) { return e.rfind("fire_extinguish", 0) == 0; }), 0);
+}
+
+TEST_F(Team, EachRunLeavesABtlogGroot2CanReplay) {
+  brigade::testing::TempDir dir;
+  log_dir = dir.path();
+  EXPECT_EQ(run("siar.xml"), comm::GoalState::Succeeded);
+  const bt::BtLog log = bt::readBtLog(dir / "m600.btlog");
+  EXPECT_NE(log.tree_xml.find(R"(<WaitForStart name="wait_for_start" _uid="2"/>)"), std::string::npos) << log.tree_xml;
+  ASSERT_FALSE(log.transitions.empty());
+  // Tree time: the run starts at 0 and the go comes after a second of waiting.
+  EXPECT_EQ(log.start_us, 0);
+  const auto last = log.transitions.back();
+  EXPECT_EQ(last.uid, 1);
+  EXPECT_EQ(last.status, bt::NodeStatus::Idle);
+  EXPECT_GT(last.offset_us, 1'000'000);
+  std::int64_t previous = 0;
+  for (const auto& t : log.transitions) {
+    EXPECT_GE(t.offset_us, previous);
+    previous = t.offset_us;
+  }
 }
 
 }  // namespace
