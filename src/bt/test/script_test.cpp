@@ -86,6 +86,37 @@ TEST_F(ScriptTest, ErrorsSayWhatIsWrong) {
   EXPECT_NE(validateScript("a := ;"), "");
 }
 
+TEST_F(ScriptTest, CasesFromBtCppsScriptParserTest) {
+  // The outcomes BT.CPP's own tests expect, checked here on our implementation.
+  EXPECT_DOUBLE_EQ(num("x:= 3; y:=5; x+y"), 8.0);
+  EXPECT_THROW(run("x /= 2"), ScriptError);  // 1.5 does not fit the integer entry x
+  bb = Blackboard::create();
+  run("x := 3; y := 5");
+  EXPECT_DOUBLE_EQ(num("x += 1"), 4.0);
+  EXPECT_DOUBLE_EQ(num("x *= 2"), 8.0);
+  EXPECT_DOUBLE_EQ(num("y ^ x"), 5 ^ 8);
+  EXPECT_THROW(run("y ^ 5.1"), ScriptError);
+  EXPECT_EQ(run("A:='hello'; B:=' '; C:='world'; A+B+C").asString(), "hello world");
+  EXPECT_THROW(run("x=A"), ScriptError);    // a string into a number
+  EXPECT_THROW(run("x='msg'"), ScriptError);
+  EXPECT_THROW(run("A=1.0"), ScriptError);  // a number into a string
+  EXPECT_THROW(run(" 'hello' = 'world' "), ScriptError);
+  const auto before = bb->keys().size();
+  EXPECT_THROW(run("new_var=69"), ScriptError);
+  EXPECT_EQ(bb->keys().size(), before);  // `=` does not create
+  EXPECT_EQ(num(" par1:='3'; par2:=3; par1==par2"), 1);
+  EXPECT_EQ(num(" par1:='3'; par2:=4; par1!=par2"), 1);
+  run("v1 := true; v2 := false");
+  EXPECT_EQ(bb->get<int>("v1"), 1);
+  EXPECT_EQ(num(" v2 = !v2 "), 1);
+  EXPECT_EQ(num("v1 && v2"), 1);
+  EXPECT_EQ(run(" 'true' ").asString(), "true");
+  for (const char* bad : {"0X100g", "0X100.", "3foo", "65.", "65.43foo"}) EXPECT_NE(validateScript(bad), "") << bad;
+  run("E1 := RED; E2 := RED; E3 := BLUE");
+  EXPECT_EQ(num("E1 == E2"), 1);
+  EXPECT_EQ(num("E1 != E3"), 1);
+}
+
 TEST_F(ScriptTest, EmptyEntriesAreNotInitialized) {
   bb->createEntry("empty", anyType());
   EXPECT_THROW(run("empty + 1"), ScriptError);
