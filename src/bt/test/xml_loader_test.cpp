@@ -55,6 +55,24 @@ TEST(XmlLoader, SubTreeRemappingAutoremapAndRootKeys) {
   for (std::size_t i = 0; i < tree.nodes().size(); ++i) EXPECT_EQ(tree.nodes()[i]->uid(), i + 1);
 }
 
+TEST(XmlLoader, CasesFromBtCppsSubtreeTests) {
+  BehaviorTreeFactory f;
+  f.registerBehaviorTreeFromText(R"(<root BTCPP_format="4">
+    <BehaviorTree ID="MainTree"><Sequence><Script code="value:=0"/><SubTree ID="mySubtree" value="{value}"/></Sequence></BehaviorTree>
+    <BehaviorTree ID="mySubtree"><Script code="value:=1"/></BehaviorTree></root>)");
+  Tree t = f.createTree("MainTree");
+  t.tickOnce();
+  EXPECT_EQ(t.subtrees()[1].blackboard->get<int>("value"), 1);
+  EXPECT_EQ(t.subtrees()[0].blackboard->get<int>("value"), 1);
+
+  Tree literals = f.createTreeFromText(R"(<root BTCPP_format="4" main_tree_to_execute="MainTree">
+    <BehaviorTree ID="MainTree"><Sequence><SubTree ID="DoMath" int_val="42" dbl_val="3.14" str_val="hello" remapped_val="{from_parent}"/></Sequence></BehaviorTree>
+    <BehaviorTree ID="DoMath"><Sequence><ScriptCondition code=" int_val + 1 == 43 "/><ScriptCondition code=" dbl_val > 3.0 "/>
+      <ScriptCondition code=" remapped_val + 1 == 101 "/><ScriptCondition code=" str_val == 'hello' "/></Sequence></BehaviorTree></root>)");
+  literals.rootBlackboard()->set("from_parent", 100);
+  EXPECT_EQ(literals.tickWhileRunning({}), NodeStatus::Success);
+}
+
 TEST(XmlLoader, PortsAreCheckedWhenTheTreeIsCreated) {
   BehaviorTreeFactory f;
   EXPECT_NE(errorOf([&] { f.createTreeFromText(wrap(R"(<Repeat num_cycles="three"><AlwaysSuccess/></Repeat>)")); }).find("can not be converted to int"),
