@@ -11,12 +11,20 @@ void registerLeafNodes(BehaviorTreeFactory& f);
 bool switchCaseMatches(const std::string& variable, const std::string& value, const ScriptEnums* enums);
 }  // namespace brigade::bt
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "brigade/bt/tree_node.hpp"
 
 namespace brigade::bt {
+/// Registers a built-in node type (marked builtin, so exported models leave it out) whose nodes
+/// report `id` as their registration ID.
+void registerBuiltin(BehaviorTreeFactory& f, NodeKind kind, const std::string& id, PortsList ports, std::string description,
+                     std::function<std::unique_ptr<TreeNode>(const std::string&, NodeConfig)> make);
+/// The key a node's `entry` port names ({key} or a plain key), for the entry-updated nodes;
+/// throws when the port is missing.
+std::string entryKeyOf(const TreeNode& node);
 /// The node that stands for a <SubTree> instance: it ticks the subtree's root as its child.
 std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config, const std::string& subtree_id);
 }  // namespace brigade::bt

@@ -16,13 +16,18 @@ namespace {
 
 [[noreturn]] void idleChild(const TreeNode& n) { throw Error(fmt::format("[{}]: A children should not return IDLE", n.name())); }
 
-/// Sequence and SequenceWithMemory (and their Async variant): tick children in order; a failure
-/// fails the sequence; success of all children succeeds. `memory`: a failure leaves the index
-/// where it is, so the next tick resumes at the failed child.
-class SequenceNode : public ControlNode {
+/// Sequence, SequenceWithMemory, AsyncSequence, Fallback and AsyncFallback: tick the children in
+/// order until one returns `stop` (FAILURE for a sequence, SUCCESS for a fallback), which is the
+/// node's result; when all pass, the other one. `memory`: after a failure the next tick resumes at
+/// the failed child instead of the first.
+class OrderedNode : public ControlNode {
  public:
-  SequenceNode(const std::string& name, NodeConfig config, bool memory, bool async)
-      : ControlNode(name, std::move(config)), memory_(memory), async_(async) {}
+  OrderedNode(const std::string& name, NodeConfig config, bool sequence, bool memory, bool async)
+      : ControlNode(name, std::move(config)),
+        stop_(sequence ? NodeStatus::Failure : NodeStatus::Success),
+        pass_(sequence ? NodeStatus::Success : NodeStatus::Failure),
+        memory_(memory),
+        async_(async) {}
 
  protected:
   NodeStatus tick() override {
@@ -33,30 +38,29 @@ class SequenceNode : public ControlNode {
       TreeNode* child = children_[current_];
       const NodeStatus before = child->status();
       const NodeStatus s = child->executeTick();
-      switch (s) {
-        case NodeStatus::Running: return s;
-        case NodeStatus::Failure:
-          if (memory_) {
-            for (std::size_t i = current_; i < n; ++i) haltChild(i);
-          } else {
-            resetChildren();
-            current_ = 0;
-          }
-          return s;
-        case NodeStatus::Success:
-          ++current_;
-          // BT.CPP (trees always carry a wake-up signal): a child that went from IDLE to
-          // SUCCESS in one tick makes the async and memory variants yield; tickOnce() ticks again.
-          if ((async_ || memory_) && before == NodeStatus::Idle && current_ < n) {
-            emitWakeUpSignal();
-            return NodeStatus::Running;
-          }
-          break;
-        case NodeStatus::Skipped:
-          ++current_;
-          ++skipped_;
-          break;
-        case NodeStatus::Idle: idleChild(*this);
+      if (s == NodeStatus::Running) return s;
+      if (s == stop_) {
+        if (memory_) {
+          for (std::size_t i = current_; i < n; ++i) haltChild(i);
+        } else {
+          resetChildren();
+          current_ = 0;
+        }
+        return s;
+      }
+      if (s == pass_) {
+        ++current_;
+        // BT.CPP (trees always carry a wake-up signal): a child that went from IDLE to done in
+        // one tick makes the async and memory variants yield; tickOnce() ticks again.
+        if ((async_ || memory_) && before == NodeStatus::Idle && current_ < n) {
+          emitWakeUpSignal();
+          return NodeStatus::Running;
+        }
+      } else if (s == NodeStatus::Skipped) {
+        ++current_;
+        ++skipped_;
+      } else {
+        idleChild(*this);
       }
     }
     const bool all_skipped = skipped_ == n;
@@ -65,7 +69,7 @@ class SequenceNode : public ControlNode {
       current_ = 0;
       skipped_ = 0;
     }
-    return all_skipped ? NodeStatus::Skipped : NodeStatus::Success;
+    return all_skipped ? NodeStatus::Skipped : pass_;
   }
   void halt() override {
     if (!memory_) current_ = 0;
@@ -74,59 +78,8 @@ class SequenceNode : public ControlNode {
   }
 
  private:
+  NodeStatus stop_, pass_;
   bool memory_, async_;
-  std::size_t current_ = 0, skipped_ = 0;
-};
-
-class FallbackNode : public ControlNode {
- public:
-  FallbackNode(const std::string& name, NodeConfig config, bool async) : ControlNode(name, std::move(config)), async_(async) {}
-
- protected:
-  NodeStatus tick() override {
-    const std::size_t n = children_.size();
-    if (!isActive(status())) skipped_ = 0;
-    setStatus(NodeStatus::Running);
-    while (current_ < n) {
-      TreeNode* child = children_[current_];
-      const NodeStatus before = child->status();
-      const NodeStatus s = child->executeTick();
-      switch (s) {
-        case NodeStatus::Running: return s;
-        case NodeStatus::Success:
-          resetChildren();
-          current_ = 0;
-          return s;
-        case NodeStatus::Failure:
-          ++current_;
-          if (async_ && before == NodeStatus::Idle && current_ < n) {
-            emitWakeUpSignal();
-            return NodeStatus::Running;
-          }
-          break;
-        case NodeStatus::Skipped:
-          ++current_;
-          ++skipped_;
-          break;
-        case NodeStatus::Idle: idleChild(*this);
-      }
-    }
-    const bool all_skipped = skipped_ == n;
-    if (current_ == n) {
-      resetChildren();
-      current_ = 0;
-      skipped_ = 0;
-    }
-    return all_skipped ? NodeStatus::Skipped : NodeStatus::Failure;
-  }
-  void halt() override {
-    current_ = 0;
-    skipped_ = 0;
-    ControlNode::halt();
-  }
-
- private:
-  bool async_;
   std::size_t current_ = 0, skipped_ = 0;
 };
 
@@ -463,17 +416,7 @@ class TryCatchNode : public ControlNode {
 
 template <class Make>
 void add(BehaviorTreeFactory& f, const std::string& id, PortsList ports, std::string description, Make make) {
-  NodeManifest m;
-  m.kind = NodeKind::Control;
-  m.id = id;
-  m.ports = std::move(ports);
-  m.description = std::move(description);
-  m.builtin = true;
-  f.registerBuilder(std::move(m), [id, make](const std::string& name, NodeConfig config) -> std::unique_ptr<TreeNode> {
-    auto node = make(name, std::move(config));
-    node->setRegistrationId(id);
-    return node;
-  });
+  registerBuiltin(f, NodeKind::Control, id, std::move(ports), std::move(description), [make](const std::string& n, NodeConfig c) -> std::unique_ptr<TreeNode> { return make(n, std::move(c)); });
 }
 
 }  // namespace
@@ -500,12 +443,12 @@ bool switchCaseMatches(const std::string& a, const std::string& b, const ScriptE
 
 void registerControlNodes(BehaviorTreeFactory& f) {
   auto make = [](auto construct) { return construct; };
-  add(f, "Sequence", {}, "Ticks its children in order until one fails", make([](const std::string& n, NodeConfig c) { return std::make_unique<SequenceNode>(n, std::move(c), false, false); }));
-  add(f, "AsyncSequence", {}, "A Sequence that returns RUNNING after each succeeding child", make([](const std::string& n, NodeConfig c) { return std::make_unique<SequenceNode>(n, std::move(c), false, true); }));
-  add(f, "SequenceWithMemory", {}, "A Sequence that does not tick again the children that succeeded", make([](const std::string& n, NodeConfig c) { return std::make_unique<SequenceNode>(n, std::move(c), true, false); }));
+  add(f, "Sequence", {}, "Ticks its children in order until one fails", make([](const std::string& n, NodeConfig c) { return std::make_unique<OrderedNode>(n, std::move(c), true, false, false); }));
+  add(f, "AsyncSequence", {}, "A Sequence that returns RUNNING after each succeeding child", make([](const std::string& n, NodeConfig c) { return std::make_unique<OrderedNode>(n, std::move(c), true, false, true); }));
+  add(f, "SequenceWithMemory", {}, "A Sequence that does not tick again the children that succeeded", make([](const std::string& n, NodeConfig c) { return std::make_unique<OrderedNode>(n, std::move(c), true, true, false); }));
   add(f, "ReactiveSequence", {}, "A Sequence that starts again from the first child at every tick", make([](const std::string& n, NodeConfig c) { return std::make_unique<ReactiveNode>(n, std::move(c), true); }));
-  add(f, "Fallback", {}, "Ticks its children in order until one succeeds", make([](const std::string& n, NodeConfig c) { return std::make_unique<FallbackNode>(n, std::move(c), false); }));
-  add(f, "AsyncFallback", {}, "A Fallback that returns RUNNING after each failing child", make([](const std::string& n, NodeConfig c) { return std::make_unique<FallbackNode>(n, std::move(c), true); }));
+  add(f, "Fallback", {}, "Ticks its children in order until one succeeds", make([](const std::string& n, NodeConfig c) { return std::make_unique<OrderedNode>(n, std::move(c), false, false, false); }));
+  add(f, "AsyncFallback", {}, "A Fallback that returns RUNNING after each failing child", make([](const std::string& n, NodeConfig c) { return std::make_unique<OrderedNode>(n, std::move(c), false, false, true); }));
   add(f, "ReactiveFallback", {}, "A Fallback that starts again from the first child at every tick", make([](const std::string& n, NodeConfig c) { return std::make_unique<ReactiveNode>(n, std::move(c), false); }));
   add(f, "Parallel", ParallelNode::providedPorts(), "Ticks all children; succeeds or fails on thresholds", make([](const std::string& n, NodeConfig c) { return std::make_unique<ParallelNode>(n, std::move(c)); }));
   add(f, "ParallelAll", ParallelAllNode::providedPorts(), "Ticks all children until all completed", make([](const std::string& n, NodeConfig c) { return std::make_unique<ParallelAllNode>(n, std::move(c)); }));

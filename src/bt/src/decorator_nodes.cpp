@@ -127,9 +127,37 @@ class KeepRunningUntilFailureNode : public DecoratorNode {
   }
 };
 
-class TimeoutNode : public DecoratorNode {
+/// Timeout and Delay: a deadline on the tree's clock, set at the first tick.
+class TimedDecorator : public DecoratorNode {
  public:
   using DecoratorNode::DecoratorNode;
+
+ protected:
+  /// Ticks the child; a completed child is reset and the deadline cleared.
+  NodeStatus tickChild() {
+    const NodeStatus s = child()->executeTick();
+    if (isCompleted(s)) {
+      started_ = false;
+      resetChild();
+    }
+    return s;
+  }
+  void startDeadline(unsigned msec) {
+    started_ = true;
+    setStatus(NodeStatus::Running);
+    deadline_ = now() + std::chrono::milliseconds(msec);
+  }
+  void halt() override {
+    started_ = false;
+    DecoratorNode::halt();
+  }
+  bool started_ = false;
+  Time deadline_;
+};
+
+class TimeoutNode : public TimedDecorator {
+ public:
+  using TimedDecorator::TimedDecorator;
   static PortsList providedPorts() {
     return {required(InputPort<unsigned>("msec", "After a certain amount of time, halt() the child if it is still running."))};
   }
@@ -139,62 +167,33 @@ class TimeoutNode : public DecoratorNode {
     auto msec = getInput<unsigned>("msec");
     if (!msec) throw Error("Missing parameter [msec] in TimeoutNode");
     if (!started_) {
-      started_ = true;
-      setStatus(NodeStatus::Running);
+      startDeadline(*msec);
       armed_ = *msec > 0;
-      deadline_ = now() + std::chrono::milliseconds(*msec);
     } else if (armed_ && now() >= deadline_ && child()->status() == NodeStatus::Running) {
       resetChild();
       started_ = false;
       return NodeStatus::Failure;
     }
-    const NodeStatus s = child()->executeTick();
-    if (isCompleted(s)) {
-      started_ = false;
-      resetChild();
-    }
-    return s;
-  }
-  void halt() override {
-    started_ = false;
-    DecoratorNode::halt();
+    return tickChild();
   }
 
  private:
-  bool started_ = false, armed_ = false;
-  Time deadline_;
+  bool armed_ = false;
 };
 
-class DelayNode : public DecoratorNode {
+class DelayNode : public TimedDecorator {
  public:
-  using DecoratorNode::DecoratorNode;
+  using TimedDecorator::TimedDecorator;
   static PortsList providedPorts() { return {required(InputPort<unsigned>("delay_msec", "Tick the child after a few milliseconds"))}; }
 
  protected:
   NodeStatus tick() override {
     auto msec = getInput<unsigned>("delay_msec");
     if (!msec) throw Error("Missing parameter [delay_msec] in DelayNode");
-    if (!started_) {
-      started_ = true;
-      setStatus(NodeStatus::Running);
-      deadline_ = now() + std::chrono::milliseconds(*msec);
-    }
+    if (!started_) startDeadline(*msec);
     if (now() < deadline_) return NodeStatus::Running;
-    const NodeStatus s = child()->executeTick();
-    if (isCompleted(s)) {
-      started_ = false;
-      resetChild();
-    }
-    return s;
+    return tickChild();
   }
-  void halt() override {
-    started_ = false;
-    DecoratorNode::halt();
-  }
-
- private:
-  bool started_ = false;
-  Time deadline_;
 };
 
 class RunOnceNode : public DecoratorNode {
@@ -345,11 +344,8 @@ class QueueLoopNode : public DecoratorNode {
 /// last time (else SKIPPED, or RUNNING); a running child is ticked to completion.
 class EntryUpdatedDecorator : public DecoratorNode {
  public:
-  EntryUpdatedDecorator(const std::string& name, NodeConfig config, NodeStatus if_not_updated) : DecoratorNode(name, std::move(config)), if_not_(if_not_updated) {
-    const PortBinding* b = binding("entry");
-    if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", this->name()));
-    key_ = b->key.empty() ? b->literal : b->key;
-  }
+  EntryUpdatedDecorator(const std::string& name, NodeConfig config, NodeStatus if_not_updated)
+      : DecoratorNode(name, std::move(config)), if_not_(if_not_updated), key_(entryKeyOf(*this)) {}
   static PortsList providedPorts() { return {required(InputPort("entry", "Entry to check"))}; }
 
  protected:
@@ -399,17 +395,7 @@ class SubTreeNode : public DecoratorNode {
 
 template <class Make>
 void add(BehaviorTreeFactory& f, const std::string& id, PortsList ports, std::string description, Make make) {
-  NodeManifest m;
-  m.kind = NodeKind::Decorator;
-  m.id = id;
-  m.ports = std::move(ports);
-  m.description = std::move(description);
-  m.builtin = true;
-  f.registerBuilder(std::move(m), [id, make](const std::string& name, NodeConfig config) -> std::unique_ptr<TreeNode> {
-    auto node = make(name, std::move(config));
-    node->setRegistrationId(id);
-    return node;
-  });
+  registerBuiltin(f, NodeKind::Decorator, id, std::move(ports), std::move(description), [make](const std::string& n, NodeConfig c) -> std::unique_ptr<TreeNode> { return make(n, std::move(c)); });
 }
 
 }  // namespace

@@ -527,6 +527,27 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
 
 // ---- the factory's interface ---------------------------------------------------------------------
 
+void registerBuiltin(BehaviorTreeFactory& f, NodeKind kind, const std::string& id, PortsList ports, std::string description,
+                     std::function<std::unique_ptr<TreeNode>(const std::string&, NodeConfig)> make) {
+  NodeManifest m;
+  m.kind = kind;
+  m.id = id;
+  m.ports = std::move(ports);
+  m.description = std::move(description);
+  m.builtin = true;
+  f.registerBuilder(std::move(m), [id, make = std::move(make)](const std::string& name, NodeConfig config) {
+    auto node = make(name, std::move(config));
+    node->setRegistrationId(id);
+    return node;
+  });
+}
+
+std::string entryKeyOf(const TreeNode& node) {
+  const PortBinding* b = node.binding("entry");
+  if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", node.name()));
+  return b->key.empty() ? b->literal : b->key;
+}
+
 BehaviorTreeFactory::BehaviorTreeFactory() : impl_(std::make_unique<Impl>()) {
   registerControlNodes(*this);
   registerDecoratorNodes(*this);

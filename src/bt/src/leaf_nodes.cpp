@@ -112,11 +112,7 @@ class ScriptNode : public TreeNode {
 /// WasEntryUpdated: SUCCESS when `entry` was written since this node last looked.
 class EntryUpdatedNode : public SyncActionNode {
  public:
-  EntryUpdatedNode(const std::string& name, NodeConfig config) : SyncActionNode(name, std::move(config)) {
-    const PortBinding* b = binding("entry");
-    if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", this->name()));
-    key_ = b->key.empty() ? b->literal : b->key;
-  }
+  EntryUpdatedNode(const std::string& name, NodeConfig config) : SyncActionNode(name, std::move(config)), key_(entryKeyOf(*this)) {}
   static PortsList providedPorts() { return {required(InputPort("entry", "Entry to check"))}; }
 
  protected:
@@ -134,17 +130,7 @@ class EntryUpdatedNode : public SyncActionNode {
 };
 
 void add(BehaviorTreeFactory& f, NodeKind kind, const std::string& id, PortsList ports, std::string description, BehaviorTreeFactory::Builder make) {
-  NodeManifest m;
-  m.kind = kind;
-  m.id = id;
-  m.ports = std::move(ports);
-  m.description = std::move(description);
-  m.builtin = true;
-  f.registerBuilder(std::move(m), [id, make = std::move(make)](const std::string& name, NodeConfig config) {
-    auto node = make(name, std::move(config));
-    node->setRegistrationId(id);
-    return node;
-  });
+  registerBuiltin(f, kind, id, std::move(ports), std::move(description), std::move(make));
 }
 
 }  // namespace
