@@ -1,0 +1,204 @@
+// The extinguishing behaviours against a small geometric world: a fire point, a kinematic UAV or
+// UGV, pinhole thermal cameras (320 x 240, 32 deg) and an extinguisher that spends water.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brigade/core/angles.hpp"
+#include "brigade/tasks/extinguish_behaviours.hpp"
+
+namespace brigade::tasks {
+namespace {
+
+constexpr double kFocal = 160.0 / 0.28674538575880794;  // cx / tan(16 deg)
+
+struct World : Platform, ThermalFireView, Extinguisher {
+  bool uav = true;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0;
+  Eigen::Vector3d fire_at = Eigen::Vector3d::Zero();
+  msgs::VelocityCommand cmd;
+  bool pump_on = false;
+  double water = 1.0;  ///< litres
+  std::vector<std::string> magnet_log;
+  std::vector<Eigen::Vector3d> magnet_positions;
+  double pan = 0, tilt = 0;
+  msgs::PanTiltCommand pt;
+  Time now;
+
+  // Platform
+  bool isUav() const override { return uav; }
+  PlatformState state() const override {
+    PlatformState s;
+    s.pose = makePose(position.x(), position.y(), position.z(), 0, 0, yaw);
+    s.localized = true;
+    s.airborne = uav;
+    s.stamp = now;
+    return s;
+  }
+  void sendVelocity(const msgs::VelocityCommand& c) override { cmd = c; }
+  void sendFlightMode(msgs::FlightModeCommand::Action) override {}
+
+  // ThermalFireView: project the fire through the named camera.
+  std::optional<FireInImage> fire(const std::string& camera) const override {
+    const Eigen::Matrix3d body = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d rel = body.transpose() * (fire_at - position);  // in body axes
+    double depth = 0, right = 0, down = 0;
+    if (camera == "front") {
+      depth = rel.x(), right = -rel.y(), down = -rel.z();
+    } else if (camera == "nadir") {
+      depth = -rel.z(), right = -rel.y(), down = -rel.x();
+    } else if (camera == "pan_tilt") {
+      const Eigen::Matrix3d joint = (Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY())).toRotationMatrix();
+      const Eigen::Vector3d c = joint.transpose() * rel;
+      depth = c.x(), right = -c.y(), down = -c.z();
+    } else {
+      return std::nullopt;
+    }
+    if (depth <= 0.1) return std::nullopt;
+    const Eigen::Vector2d px(160 + kFocal * right / depth, 120 + kFocal * down / depth);
+    if (px.x() < 0 || px.x() >= 320 || px.y() < 0 || px.y() >= 240) return std::nullopt;
+    return FireInImage{px, 40, now};
+  }
+
+  // Extinguisher
+  void pump(bool on) override { pump_on = on; }
+  void panTilt(const msgs::PanTiltCommand& c) override { pt = c; }
+  void magnets(msgs::MagnetCommand::Group g, bool energized) override {
+    if (!energized) {
+      magnet_log.push_back(g == msgs::MagnetCommand::Group::Rolling ? "rolling" : "dropping");
+      magnet_positions.push_back(position);
+    }
+  }
+  std::optional<msgs::PanTiltState> panTiltState() const override {
+    if (uav) return std::nullopt;
+    msgs::PanTiltState s;
+    s.pan = pan;
+    s.tilt = tilt;
+    return s;
+  }
+  double waterLitres() const override { return water; }
+
+  void advance(double dt) {
+    now += secondsToDuration(dt);
+    Eigen::Vector3d v = cmd.linear;
+    if (cmd.header.frame_id == "base_link") v = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * v;
+    if (uav) position += v * dt;
+    yaw += cmd.yaw_rate * dt;
+    if (pt.mode == msgs::PanTiltCommand::Mode::Velocity) {
+      pan += pt.pan * dt;
+      tilt += pt.tilt * dt;
+    } else {
+      pan += std::clamp(pt.pan - pan, -1.0 * dt, 1.0 * dt);
+      tilt += std::clamp(pt.tilt - tilt, -1.0 * dt, 1.0 * dt);
+    }
+    if (pump_on) water = std::max(0.0, water - 0.017 * dt);
+  }
+};
+
+TaskStep run(ExtinguishBehaviour& b, World& w, const FireExtinguishGoal& goal, double seconds, FireExtinguishResult& r, const std::function<void()>& each = {}) {
+  EXPECT_EQ(b.check(goal), "");
+  b.start(goal, w.now);
+  TaskStep s = TaskStep::Running;
+  FireExtinguishFeedback f;
+  for (int i = 0; i < static_cast<int>(seconds * 20) && s == TaskStep::Running; ++i) {
+    w.advance(0.05);
+    s = b.step(w.now, f, r);
+    if (each) each();
+  }
+  return s;
+}
+
+TEST(Extinguish, FacadeWaterServoesInBodyYZAndPumps) {
+  World w;
+  w.fire_at = Eigen::Vector3d(2.5, 0.8, 3.4);  // on a wall at x = 2.5, up and to the left of the nose
+  w.position = Eigen::Vector3d(0, 0, 3.0);
+  UavServoParams p;
+  p.eject_s = 20;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  int pumping_outside_zone = 0;
+  const TaskStep s = run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 60, r, [&] {
+    const auto f = w.fire("front");
+    if (w.pump_on && f && !LockOnZone{}.contains(f->pixel)) ++pumping_outside_zone;
+  });
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_NEAR(r.water_used_l, 0.017 * 20, 0.02);
+  EXPECT_EQ(pumping_outside_zone, 0);
+  EXPECT_NEAR(w.position.y(), 0.8, 0.05);  // moved left and up until the fire sat in the zone
+  EXPECT_NEAR(w.position.z(), 3.4, 0.05);
+  EXPECT_FALSE(w.pump_on);
+}
+
+TEST(Extinguish, FacadeWaterConfirmsWithASquareWhenTheFireIsNotInView) {
+  World w;
+  w.fire_at = Eigen::Vector3d(2.5, 1.1, 3.0);  // outside the 32 deg view (0.72 m each side at 2.5 m) at first
+  w.position = Eigen::Vector3d(0, 0, 3.0);
+  ASSERT_FALSE(w.fire("front"));
+  UavServoParams p;
+  p.eject_s = 5;
+  p.confirm_leg_s = 4;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  EXPECT_EQ(run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 80, r), TaskStep::Succeeded) << r.message;
+  w.fire_at = Eigen::Vector3d(2.5, 30, 3.0);  // nowhere near: the square ends without it
+  UavWaterBehaviour b2(w, w, w, p);
+  FireExtinguishResult r2;
+  EXPECT_EQ(run(b2, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 80, r2), TaskStep::Aborted);
+  EXPECT_NE(r2.message.find("square"), std::string::npos);
+}
+
+TEST(Extinguish, IndoorWaterTurnsInPlace) {
+  World w;
+  w.fire_at = Eigen::Vector3d(3.0, 1.0, 2.0);
+  w.position = Eigen::Vector3d(0, 0, 2.0);
+  UavIndoorParams p;
+  p.eject_s = 10;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  EXPECT_EQ(run(b, w, {ExtinguishVariant::UavIndoorWater, w.fire_at}, 60, r), TaskStep::Succeeded) << r.message;
+  EXPECT_NEAR(w.yaw, std::atan2(1.0, 3.0), 0.03);
+  EXPECT_TRUE(w.position.isApprox(Eigen::Vector3d(0, 0, 2.0)));  // yaw only
+}
+
+TEST(Extinguish, BlanketUnrollsBehindAndDropsPastTheFire) {
+  World w;
+  w.fire_at = Eigen::Vector3d(1.0, -0.5, 0.0);
+  w.position = Eigen::Vector3d(0, 0, 4.0);
+  UavBlanketBehaviour b(w, w, w);
+  FireExtinguishResult r;
+  EXPECT_EQ(run(b, w, {ExtinguishVariant::UavBlanket, w.fire_at}, 120, r), TaskStep::Succeeded) << r.message;
+  ASSERT_EQ(w.magnet_log, (std::vector<std::string>{"rolling", "dropping"}));
+  EXPECT_NEAR(w.magnet_positions[0].z(), 2.0, 0.2);         // released at the release height
+  // The fire leaves a 24 deg (vertical) nadir view 0.43 m ahead or behind at 2 m: the rolling
+  // magnets let go behind the fire, the dropping ones past it.
+  EXPECT_LT(w.magnet_positions[0].x(), w.fire_at.x() - 0.4);
+  EXPECT_GT(w.magnet_positions[1].x(), w.fire_at.x() + 0.4);
+  EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), 0.1);
+  EXPECT_GT(w.position.z(), 4.5 - 1.5);  // climbed away
+}
+
+TEST(Extinguish, UgvScansCentresAndPumpsInACross) {
+  World w;
+  w.uav = false;
+  w.fire_at = Eigen::Vector3d(2.0, 0.8, 0.2);
+  w.position = Eigen::Vector3d(0, 0, 0.8);
+  UgvWaterParams p;
+  UgvWaterBehaviour b(w, w, p);
+  FireExtinguishResult r;
+  double min_pan = 1e9, max_pan = -1e9;
+  const TaskStep s = run(b, w, {ExtinguishVariant::UgvWater, w.fire_at}, 120, r, [&] {
+    if (w.pump_on) min_pan = std::min(min_pan, w.pan), max_pan = std::max(max_pan, w.pan);
+  });
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_NEAR(r.water_used_l, 0.017 * 60, 0.03);  // the paper's 60 s
+  EXPECT_NEAR(max_pan - min_pan, 2 * p.cross_amplitude_rad, 0.02);
+  EXPECT_NEAR(0.5 * (max_pan + min_pan), std::atan2(0.8, 2.0), 0.05);
+  World empty = w;
+  empty.water = 0;
+  UgvWaterBehaviour dry(empty, empty);
+  EXPECT_NE(dry.check({ExtinguishVariant::UgvWater, w.fire_at}).find("empty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace brigade::tasks
