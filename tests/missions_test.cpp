@@ -106,7 +106,10 @@ struct Team : ::testing::Test {
     client.sendGoal(g, cb);
     net.runFor(milliseconds(1000));
     EXPECT_TRUE(journal.entries.empty());  // waiting for the station's go
-    station.publish("m600/mission/go", msgs::MissionCommand{{}, "m600", msgs::MissionCommand::Action::Start, {}, {}});
+    msgs::MissionCommand go;
+    go.robot = "m600";
+    go.action = msgs::MissionCommand::Action::Start;
+    station.publish("m600/mission/go", go);
     for (int i = 0; i < 600 && !final_state; ++i) net.runFor(milliseconds(100));
     return final_state.value_or(comm::GoalState::Lost);
   }

@@ -202,3 +202,18 @@ TEST(Extinguish, UgvScansCentresAndPumpsInACross) {
 
 }  // namespace
 }  // namespace brigade::tasks
+
+namespace brigade::tasks {
+namespace {
+
+TEST(ExtinguishParams, ReadFromYamlWithRangesChecked) {
+  const auto p = readParams<UavServoParams>(parseYamlText("zone: {center_px: [160, 110], half_size_px: [8, 8]}\neject_s: 30\n", "facade.yaml"), "facade.yaml");
+  EXPECT_DOUBLE_EQ(p.zone.center.y(), 110);
+  EXPECT_DOUBLE_EQ(p.eject_s, 30);
+  EXPECT_THROW(readParams<UavServoParams>(parseYamlText("eject_s: -1\n", "bad.yaml"), "bad.yaml"), ParamError);
+  EXPECT_THROW(readParams<BlanketParams>(parseYamlText("release_hieght_m: 2\n", "typo.yaml"), "typo.yaml"), ParamError);
+  EXPECT_NE(defaultParamsYaml<UgvWaterParams>().find("eject_s: 60"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace brigade::tasks

@@ -121,7 +121,10 @@ TEST_F(TaskFixture, WaitForStartWaitsForTheStation) {
   auto tree = make(R"(<Sequence><WaitForStart/><AlwaysSuccess/></Sequence>)");
   comm::Bus station(net, "station");
   for (int i = 0; i < 3; ++i) EXPECT_EQ(tree.tickOnce(), bt::NodeStatus::Running);
-  station.publish("uav1/mission/go", msgs::MissionCommand{{}, "uav1", msgs::MissionCommand::Action::Start, {}, {}});
+  msgs::MissionCommand go;
+    go.robot = "uav1";
+    go.action = msgs::MissionCommand::Action::Start;
+    station.publish("uav1/mission/go", go);
   net.runFor(milliseconds(100));
   EXPECT_EQ(tree.tickOnce(), bt::NodeStatus::Success);
 }

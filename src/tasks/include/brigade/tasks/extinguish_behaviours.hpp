@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "brigade/core/params.hpp"
 #include "brigade/msgs/sensors.hpp"
 #include "brigade/tasks/fire_tasks.hpp"
 #include "brigade/tasks/platform.hpp"
@@ -57,6 +58,13 @@ struct LockOnZone {
   Eigen::Vector2d center{160, 120};
   Eigen::Vector2d half_size{12, 10};
   bool contains(const Eigen::Vector2d& p) const { return ((p - center).cwiseAbs().array() <= half_size.array()).all(); }
+  void visit(ParamVisitor& v) {
+    std::vector<double> c{center.x(), center.y()}, h{half_size.x(), half_size.y()};
+    v.values("center_px", c, "centre of the zone in the image (u, v) [px]", {.min = 0.0}, 2);
+    v.values("half_size_px", h, "half width and half height of the zone [px]", positive<double>(), 2);
+    center = Eigen::Vector2d(c[0], c[1]);
+    half_size = Eigen::Vector2d(h[0], h[1]);
+  }
 };
 
 struct UgvWaterParams {
@@ -69,6 +77,16 @@ struct UgvWaterParams {
   double cross_amplitude_rad = 0.06;
   double cross_step_s = 1.5;
   int lock_frames = 3;              ///< consecutive frames in the zone before pumping
+  void visit(ParamVisitor& v) {
+    v.group("zone", zone, "lock-on zone of the pan & tilt camera");
+    v.value("gain_rad_s_per_px", gain_rad_s_per_px, "joint rate per pixel of error [rad/s/px]", positive<double>());
+    v.value("max_rate_rad_s", max_rate_rad_s, "joint rate limit [rad/s]", positive<double>());
+    v.value("waypoint_tolerance_rad", waypoint_tolerance_rad, "scan waypoint reached within [rad]", positive<double>());
+    v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
+    v.value("cross_amplitude_rad", cross_amplitude_rad, "half size of the cross pattern [rad]", {.min = 0.0});
+    v.value("cross_step_s", cross_step_s, "time per arm of the cross [s]", positive<double>());
+    v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
+  }
 };
 
 /// Shared by the UAV behaviours.
@@ -81,6 +99,16 @@ struct UavServoParams {
   double eject_s = 40;
   double lost_s = 3.0;              ///< the fire out of view this long while pumping: ABORTED
   int lock_frames = 3;
+  void visit(ParamVisitor& v) {
+    v.group("zone", zone, "lock-on zone of the front camera");
+    v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
+    v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
+    v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
+    v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
+    v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
+    v.value("lost_s", lost_s, "fire out of view this long while pumping aborts [s]", positive<double>());
+    v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
+  }
 };
 
 struct UavIndoorParams {
@@ -92,6 +120,16 @@ struct UavIndoorParams {
   double eject_s = 40;
   double lost_s = 3.0;
   int lock_frames = 3;
+  void visit(ParamVisitor& v) {
+    v.group("zone", zone, "lock-on zone (horizontal) of the front camera");
+    v.value("gain_rad_s_per_px", gain_rad_s_per_px, "yaw rate per pixel of error [rad/s/px]", positive<double>());
+    v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
+    v.value("sweep_rate_rad_s", sweep_rate_rad_s, "yaw rate of the confirmation sweep [rad/s]", positive<double>());
+    v.value("sweep_s", sweep_s, "duration of one sweep [s]", positive<double>());
+    v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
+    v.value("lost_s", lost_s, "fire out of view this long while pumping aborts [s]", positive<double>());
+    v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
+  }
 };
 
 struct BlanketParams {
@@ -104,6 +142,17 @@ struct BlanketParams {
   double climb_s = 2.0;
   double confirm_speed_m_s = 0.4;
   double confirm_leg_s = 3.0;
+  void visit(ParamVisitor& v) {
+    v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
+    v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
+    v.value("centre_tolerance_px", centre_tolerance_px, "centred over the fire within [px]", positive<double>());
+    v.value("release_height_m", release_height_m, "height above the fire to release from [m]", positive<double>());
+    v.value("pass_speed_m_s", pass_speed_m_s, "speed backing off and passing over the fire [m/s]", positive<double>());
+    v.value("climb_speed_m_s", climb_speed_m_s, "climb speed after the drop [m/s]", positive<double>());
+    v.value("climb_s", climb_s, "climb duration [s]", positive<double>());
+    v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
+    v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
+  }
 };
 
 class UgvWaterBehaviour final : public ExtinguishBehaviour {

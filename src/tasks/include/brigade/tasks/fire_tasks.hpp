@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "brigade/core/params.hpp"
 #include "brigade/tasks/task_server.hpp"
 #include "brigade/tasks/task_types.hpp"
 
@@ -25,6 +26,10 @@ class FireTrackSource {
 struct FireDetectionParams {
   double max_position_std_m = 0.5;  ///< a track is confirmed when sqrt(max eigenvalue) is below this
   std::uint32_t min_observations = 5;
+  void visit(ParamVisitor& v) {
+    v.value("max_position_std_m", max_position_std_m, "a track is confirmed below this position standard deviation [m]", positive<double>());
+    v.value("min_observations", min_observations, "and with at least this many observations", {.min = 1u});
+  }
 };
 
 class FireDetection3DTask final : public Task<FireDetection3DGoal, FireDetection3DFeedback, FireDetection3DResult> {

@@ -12,6 +12,7 @@
 #include "brigade/bt/factory.hpp"
 #include "brigade/bt/file_logger.hpp"
 #include "brigade/comm/action.hpp"
+#include "brigade/core/params.hpp"
 #include "brigade/msgs/mission.hpp"
 #include "brigade/tasks/task_nodes.hpp"
 
@@ -20,6 +21,7 @@ namespace brigade::tasks {
 struct MissionExecutorParams {
   double tick_hz = 10;                ///< the paper's executive ran its trees at 10 Hz
   std::filesystem::path log_dir;      ///< empty: no .btlog
+  void visit(ParamVisitor& v) { v.value("tick_hz", tick_hz, "tree tick rate [Hz]", {.min = 0.0, .max = 1000.0, .exclusive_min = true}); }
 };
 
 class MissionExecutor {

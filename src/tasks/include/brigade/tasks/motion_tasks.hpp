@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "brigade/control/pure_pursuit.hpp"
+#include "brigade/core/params.hpp"
 #include "brigade/control/uav_tracker.hpp"
 #include "brigade/planning/global_planner.hpp"
 #include "brigade/tasks/platform.hpp"
@@ -20,6 +21,12 @@ struct MotionTaskParams {
   double takeoff_timeout_s = 30;     ///< ABORTED when the height is not reached in time
   double land_timeout_s = 60;
   double stall_timeout_s = 20;       ///< GoToGoal ABORTED when no progress (0.2 m) for this long
+  void visit(ParamVisitor& v) {
+    v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
+    v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
+    v.value("land_timeout_s", land_timeout_s, "Land aborts after [s]", positive<double>());
+    v.value("stall_timeout_s", stall_timeout_s, "GoToGoal aborts without 0.2 m of progress for [s]", positive<double>());
+  }
 };
 
 class TakeOffTask final : public Task<TakeOffGoal, TakeOffFeedback, TakeOffResult> {
