@@ -22,9 +22,13 @@ namespace brigade::bt {
 /// report `id` as their registration ID.
 void registerBuiltin(BehaviorTreeFactory& f, NodeKind kind, const std::string& id, PortsList ports, std::string description,
                      std::function<std::unique_ptr<TreeNode>(const std::string&, NodeConfig)> make);
+/// BT.CPP's error for a child that returned IDLE.
+[[noreturn]] void idleChild(const TreeNode& node);
+/// A Sequence (BT.CPP's semantics) without a registration ID, for stubs of control nodes.
+std::unique_ptr<TreeNode> makeSequenceNode(const std::string& name, NodeConfig config);
 /// The key a node's `entry` port names ({key} or a plain key), for the entry-updated nodes;
 /// throws when the port is missing.
 std::string entryKeyOf(const TreeNode& node);
 /// The node that stands for a <SubTree> instance: it ticks the subtree's root as its child.
-std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config, const std::string& subtree_id);
+std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config);
 }  // namespace brigade::bt

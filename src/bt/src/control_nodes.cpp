@@ -14,8 +14,6 @@ namespace brigade::bt {
 
 namespace {
 
-[[noreturn]] void idleChild(const TreeNode& n) { throw Error(fmt::format("[{}]: A children should not return IDLE", n.name())); }
-
 /// Sequence, SequenceWithMemory, AsyncSequence, Fallback and AsyncFallback: tick the children in
 /// order until one returns `stop` (FAILURE for a sequence, SUCCESS for a fallback), which is the
 /// node's result; when all pass, the other one. `memory`: after a failure the next tick resumes at
@@ -420,6 +418,10 @@ void add(BehaviorTreeFactory& f, const std::string& id, PortsList ports, std::st
 }
 
 }  // namespace
+
+std::unique_ptr<TreeNode> makeSequenceNode(const std::string& name, NodeConfig config) {
+  return std::make_unique<OrderedNode>(name, std::move(config), true, false, false);
+}
 
 bool switchCaseMatches(const std::string& a, const std::string& b, const ScriptEnums* enums) {
   if (a == b) return true;

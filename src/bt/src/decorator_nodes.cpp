@@ -13,8 +13,6 @@ namespace brigade::bt {
 
 namespace {
 
-[[noreturn]] void idleChild(const TreeNode& n) { throw Error(fmt::format("[{}]: A children should not return IDLE", n.name())); }
-
 class InverterNode : public DecoratorNode {
  public:
   using DecoratorNode::DecoratorNode;
@@ -378,7 +376,7 @@ class EntryUpdatedDecorator : public DecoratorNode {
 
 class SubTreeNode : public DecoratorNode {
  public:
-  SubTreeNode(const std::string& name, NodeConfig config, std::string id) : DecoratorNode(name, std::move(config)), id_(std::move(id)) {}
+  using DecoratorNode::DecoratorNode;
   NodeKind kind() const override { return NodeKind::SubTree; }
 
  protected:
@@ -388,9 +386,6 @@ class SubTreeNode : public DecoratorNode {
     if (isCompleted(s)) resetChild();
     return s;
   }
-
- private:
-  std::string id_;
 };
 
 template <class Make>
@@ -400,8 +395,8 @@ void add(BehaviorTreeFactory& f, const std::string& id, PortsList ports, std::st
 
 }  // namespace
 
-std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config, const std::string& subtree_id) {
-  auto node = std::make_unique<SubTreeNode>(name, std::move(config), subtree_id);
+std::unique_ptr<TreeNode> makeSubTreeNode(const std::string& name, NodeConfig config) {
+  auto node = std::make_unique<SubTreeNode>(name, std::move(config));
   node->setRegistrationId("SubTree");
   return node;
 }

@@ -20,7 +20,8 @@ namespace {
 
 constexpr int kMaxDepth = 256;
 
-/// A stub for a node known only from a TreeNodesModel.
+/// A stub for an action, condition or decorator known only from a TreeNodesModel (controls are
+/// stubbed by a Sequence).
 class StubNode : public TreeNode {
  public:
   StubNode(const std::string& name, NodeConfig config, NodeKind kind) : TreeNode(name, std::move(config)), kind_(kind) {}
@@ -28,37 +29,19 @@ class StubNode : public TreeNode {
 
  protected:
   NodeStatus tick() override {
-    if (kind_ == NodeKind::Action || kind_ == NodeKind::Condition) return NodeStatus::Success;
-    if (kind_ == NodeKind::Decorator) {
-      setStatus(NodeStatus::Running);
-      return children_.front()->executeTick();
-    }
-    // A control stub: a Sequence.
+    if (kind_ != NodeKind::Decorator) return NodeStatus::Success;
     setStatus(NodeStatus::Running);
-    while (current_ < children_.size()) {
-      const NodeStatus s = children_[current_]->executeTick();
-      if (s == NodeStatus::Running) return s;
-      if (s == NodeStatus::Failure) {
-        haltAll();
-        return s;
-      }
-      ++current_;
-    }
-    haltAll();
-    return NodeStatus::Success;
+    return children_.front()->executeTick();
   }
-  void halt() override { haltAll(); }
-
- private:
-  void haltAll() {
-    current_ = 0;
+  void halt() override {
     for (auto* c : children_) {
       if (c->status() == NodeStatus::Running) c->haltNode();
       c->resetStatus();
     }
   }
+
+ private:
   NodeKind kind_;
-  std::size_t current_ = 0;
 };
 
 std::string readFile(const std::filesystem::path& path) {
@@ -403,7 +386,7 @@ class TreeBuilder {
         const char* first = value.data();
         const char* last = value.data() + value.size();
         if (!value.empty() && value.find_first_of(".eE") == std::string::npos && std::from_chars(first, last, i).ptr == last) v = Value(i);
-        else if (!value.empty() && std::from_chars(first, last, d).ptr == last && std::from_chars(first, last, d).ec == std::errc()) v = Value(d);
+        else if (const auto r = std::from_chars(first, last, d); !value.empty() && r.ec == std::errc() && r.ptr == last) v = Value(d);
         child_bb->set(port, v);
       }
       config.ports.push_back(std::move(b));
@@ -418,7 +401,7 @@ class TreeBuilder {
       if (s.instance_name == path)
         fail(doc, e, fmt::format("Duplicate SubTree path detected: '{}'. Multiple SubTree nodes with the same 'name' attribute under the same parent are not allowed.", path));
     config.path = prefix + instance_name + (name_attr ? "" : "::" + std::to_string(config.uid));
-    auto sub = makeSubTreeNode(instance_name, std::move(config), id);
+    auto sub = makeSubTreeNode(instance_name, std::move(config));
     TreeNode* raw = sub.get();
     tree_.nodes_.push_back(std::move(sub));
     tree_.subtrees_[sub_index].nodes.push_back(raw);
@@ -542,6 +525,8 @@ void registerBuiltin(BehaviorTreeFactory& f, NodeKind kind, const std::string& i
   });
 }
 
+void idleChild(const TreeNode& node) { throw Error(fmt::format("[{}]: A children should not return IDLE", node.name())); }
+
 std::string entryKeyOf(const TreeNode& node) {
   const PortBinding* b = node.binding("entry");
   if (!b || b->text.empty()) throw Error(fmt::format("Missing port 'entry' in {}", node.name()));
@@ -621,7 +606,10 @@ std::size_t BehaviorTreeFactory::registerStubsFromModel(const std::string& text,
     }
     const NodeKind k = *kind;
     try {
-      registerBuilder(std::move(manifest), [k](const std::string& name, NodeConfig c) { return std::make_unique<StubNode>(name, std::move(c), k); });
+      registerBuilder(std::move(manifest), [k](const std::string& name, NodeConfig c) -> std::unique_ptr<TreeNode> {
+        if (k == NodeKind::Control) return makeSequenceNode(name, std::move(c));
+        return std::make_unique<StubNode>(name, std::move(c), k);
+      });
     } catch (const Error& e) {
       throw TreeError(fmt::format("{}:{}: {}", source, m->GetLineNum(), e.what()));
     }

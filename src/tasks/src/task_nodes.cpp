@@ -96,14 +96,11 @@ class TaskNode : public bt::StatefulActionNode {
     if (b_.client && final_ && !final_->has_value()) b_.client->cancel(id_);
     final_.reset();
   }
-  /// The final goal state of the last run (for tests and the timeline).
-  comm::GoalState lastState() const { return last_; }
 
  private:
   NodeStatus check() {
     if (!final_ || !final_->has_value()) return NodeStatus::Running;
     const auto [state, result] = **final_;
-    last_ = state;
     final_.reset();
     if (state == comm::GoalState::Succeeded) {
       if (result && b_.result) b_.result(*this, *result);
@@ -114,7 +111,6 @@ class TaskNode : public bt::StatefulActionNode {
   Binding b_;
   comm::GoalId id_ = 0;
   std::shared_ptr<std::optional<std::pair<comm::GoalState, std::optional<Result>>>> final_;
-  comm::GoalState last_ = comm::GoalState::Pending;
 };
 
 template <class G, class F, class R>
@@ -125,13 +121,6 @@ void addTask(bt::BehaviorTreeFactory& f, const std::string& id, PortsList ports,
   m.ports = std::move(ports);
   m.description = std::move(description);
   f.registerBuilder(std::move(m), [binding](const std::string& name, bt::NodeConfig c) { return std::make_unique<TaskNode<G, F, R>>(name, std::move(c), binding); });
-}
-
-template <class T>
-T input(TreeNode& n, const char* port) {
-  auto v = n.getInput<T>(port);
-  if (!v) throw Error(v.error());
-  return *v;
 }
 
 /// MathOperation on numbers and positions: + and - between two numbers or two positions,
@@ -183,7 +172,7 @@ class MathOperationNode : public bt::SyncActionNode {
 
  protected:
   NodeStatus tick() override {
-    const bt::Value r = mathOperation(input<bt::Value>(*this, "a"), input<bt::Value>(*this, "b"), input<std::string>(*this, "operator"));
+    const bt::Value r = mathOperation(getInput<bt::Value>("a").value(), getInput<bt::Value>("b").value(), getInput<std::string>("operator").value());
     auto written = setOutput("result", r);
     if (!written) throw Error(written.error());
     return NodeStatus::Success;
@@ -207,7 +196,7 @@ class WaitNode : public bt::StatefulActionNode {
   using StatefulActionNode::StatefulActionNode;
   static PortsList providedPorts() { return {bt::required(InputPort<double>("seconds", "how long to wait, in tree time"))}; }
   NodeStatus onStart() override {
-    const double s = input<double>(*this, "seconds");
+    const double s = getInput<double>("seconds").value();
     if (!(s >= 0)) throw Error(fmt::format("node [{}]: Wait seconds={} must not be negative", name(), s));
     until_ = now() + secondsToDuration(s);
     return now() >= until_ ? NodeStatus::Success : NodeStatus::Running;
@@ -241,7 +230,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
   using bt::required;
   addTask<TakeOffGoal, TakeOffFeedback, TakeOffResult>(
       f, "TakeOff", {InputPort<double>("height", "2.0", "height above the take-off point [m]")}, "Take off and climb (UAVs); CANCELED when not ready",
-      {c ? &c->take_off : nullptr, [](TreeNode& n) { return TakeOffGoal{input<double>(n, "height")}; }, {}});
+      {c ? &c->take_off : nullptr, [](TreeNode& n) { return TakeOffGoal{n.getInput<double>("height").value()}; }, {}});
   addTask<LandGoal, LandFeedback, LandResult>(f, "Land", {}, "Land where the UAV is", {c ? &c->land : nullptr, [](TreeNode&) { return LandGoal{}; }, {}});
   addTask<GoToGoalGoal, GoToGoalFeedback, GoToGoalResult>(
       f, "GoToGoal",
@@ -251,9 +240,9 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
       {c ? &c->go_to_goal : nullptr,
        [](TreeNode& n) {
          GoToGoalGoal g;
-         g.waypoint = input<Eigen::Vector3d>(n, "waypoint");
+         g.waypoint = n.getInput<Eigen::Vector3d>("waypoint").value();
          if (auto y = n.getInput<double>("yaw")) g.yaw = *y;
-         g.tolerance_m = input<double>(n, "tolerance");
+         g.tolerance_m = n.getInput<double>("tolerance").value();
          return g;
        },
        [](TreeNode& n, const GoToGoalResult& r) {
@@ -263,7 +252,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
       f, "FollowPath",
       {required(InputPort<Waypoints>("waypoints", "exploration path, \"x,y,z | x,y,z | ...\"")), InputPort<double>("tolerance", "0.5", "waypoint tolerance [m]")},
       "Visit the waypoints of an exploration path in order",
-      {c ? &c->follow_path : nullptr, [](TreeNode& n) { return FollowPathGoal{input<Waypoints>(n, "waypoints"), input<double>(n, "tolerance")}; }, {}});
+      {c ? &c->follow_path : nullptr, [](TreeNode& n) { return FollowPathGoal{n.getInput<Waypoints>("waypoints").value(), n.getInput<double>("tolerance").value()}; }, {}});
   addTask<FireDetection3DGoal, FireDetection3DFeedback, FireDetection3DResult>(
       f, "FireDetection3D",
       {InputPort<double>("duration", "60", "how long to look [s]"), InputPort<std::string>("kind", "any", "facade, indoor, outdoor or any"),
@@ -272,8 +261,8 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
       {c ? &c->fire_detection : nullptr,
        [](TreeNode& n) {
          FireDetection3DGoal g;
-         g.duration_s = input<double>(n, "duration");
-         const std::string k = input<std::string>(n, "kind");
+         g.duration_s = n.getInput<double>("duration").value();
+         const std::string k = n.getInput<std::string>("kind").value();
          g.kind = k == "facade" ? msgs::FireKind::Facade : k == "indoor" ? msgs::FireKind::Indoor : k == "outdoor" ? msgs::FireKind::Outdoor : msgs::FireKind::Unknown;
          if (k != "facade" && k != "indoor" && k != "outdoor" && k != "any") throw Error(fmt::format("kind='{}' is not facade, indoor, outdoor or any", k));
          return g;
@@ -290,11 +279,11 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
       {c ? &c->fire_extinguish : nullptr,
        [](TreeNode& n) {
          FireExtinguishGoal g;
-         const std::string v = input<std::string>(n, "variant");
+         const std::string v = n.getInput<std::string>("variant").value();
          const auto parsed = parseExtinguishVariant(v);
          if (!parsed) throw Error(fmt::format("variant='{}' is not ugv_water, uav_facade_water, uav_indoor_water or uav_blanket", v));
          g.variant = *parsed;
-         g.fire_position = input<Eigen::Vector3d>(n, "fire_position");
+         g.fire_position = n.getInput<Eigen::Vector3d>("fire_position").value();
          return g;
        },
        {}});
