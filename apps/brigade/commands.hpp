@@ -17,6 +17,7 @@ void addSimCommand(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
 void addPlanCommand(CLI::App& app, Action& action);
 void addBtCommand(CLI::App& app, Action& action);
+void addRegisterCommand(CLI::App& app, Action& action);
 
 /// Prints `j` to stdout, indented, with a final newline.
 void printJson(const nlohmann::json& j);

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   brigade::app::addBenchCommand(app, action);
   brigade::app::addPlanCommand(app, action);
   brigade::app::addBtCommand(app, action);
+  brigade::app::addRegisterCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

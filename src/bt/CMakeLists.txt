@@ -8,7 +8,7 @@ brigade_module(bt
   PRIVATE_DEPS tinyxml2::tinyxml2 fmt::fmt cppzmq nlohmann_json::nlohmann_json Threads::Threads)
 
 brigade_test(bt_test
-  SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp test/xml_loader_test.cpp test/logger_test.cpp test/groot2_test.cpp
+  SOURCES test/smoke_test.cpp test/control_nodes_test.cpp test/decorator_nodes_test.cpp test/script_test.cpp test/xml_loader_test.cpp test/logger_test.cpp test/groot2_test.cpp test/btcpp_semantics_test.cpp
   DEPS brigade::bt cppzmq nlohmann_json::nlohmann_json)
 
 brigade_benchmark(bt_bench SOURCES bench/bt_bench.cpp DEPS brigade::bt)

@@ -1,5 +1,5 @@
 brigade_module(map
-  SOURCES src/voxel_grid.cpp src/distance_field.cpp src/nav_grid.cpp
+  SOURCES src/voxel_grid.cpp src/distance_field.cpp src/nav_grid.cpp src/prior_map_calibration.cpp src/map_builder.cpp
   PUBLIC_DEPS brigade::core brigade::io)
 
 brigade_test(map_test SOURCES test/voxel_grid_test.cpp test/distance_field_test.cpp DEPS brigade::map)

@@ -2,7 +2,7 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 
 brigade_module(sim
-  SOURCES src/world.cpp src/ray_caster.cpp src/lidar.cpp src/arena.cpp src/vehicles.cpp src/sensor_models.cpp src/scenario.cpp src/simulation.cpp src/scripted_pilot.cpp src/scoring.cpp src/fires.cpp src/thermal_camera.cpp src/water_jet.cpp src/blanket.cpp src/pan_tilt.cpp
+  SOURCES src/world.cpp src/ray_caster.cpp src/lidar.cpp src/arena.cpp src/vehicles.cpp src/sensor_models.cpp src/scenario.cpp src/simulation.cpp src/scripted_pilot.cpp src/mapping_pilot.cpp src/scoring.cpp src/fires.cpp src/thermal_camera.cpp src/water_jet.cpp src/blanket.cpp src/pan_tilt.cpp
   PUBLIC_DEPS brigade::core brigade::msgs brigade::io brigade::map brigade::comm
   PRIVATE_DEPS embree TBB::tbb)
 

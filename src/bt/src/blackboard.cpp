@@ -28,11 +28,14 @@ Blackboard::Entry* Blackboard::getEntry(std::string_view key) {
 
 Blackboard::Entry& Blackboard::createEntry(std::string_view key, TypeRef type) {
   if (!key.empty() && key.front() == '@') return root().createEntry(key.substr(1), std::move(type));
-  if (parent_) {
-    if (auto it = internal_to_external_.find(key); it != internal_to_external_.end()) return parent_->createEntry(it->second, std::move(type));
+  // Local entries first (as getEntry and BT.CPP's createEntryImpl): a SubTree literal stored
+  // here must not be shadowed by the parent's entry of the same name under _autoremap.
+  auto it = storage_.find(key);
+  if (it == storage_.end() && parent_) {
+    if (auto r = internal_to_external_.find(key); r != internal_to_external_.end()) return parent_->createEntry(r->second, std::move(type));
     if (autoremap_ && !isPrivateKey(key)) return parent_->createEntry(key, std::move(type));
   }
-  if (auto it = storage_.find(key); it != storage_.end()) {
+  if (it != storage_.end()) {
     Entry& e = *it->second;
     const bool both_strong = e.type && e.type->strongly_typed && type && type->strongly_typed;
     if (both_strong && e.type->name != type->name) {
@@ -60,20 +63,50 @@ void Blackboard::write(Entry& e, Value v, Time stamp) {
   e.stamp = stamp;
 }
 
-void Blackboard::set(std::string_view key, Value v, Time stamp) {
-  Entry* e = getEntry(key);
-  if (!e) {
-    TypeRef t = anyType();
-    switch (v.kind()) {
-      case Value::Kind::Bool: t = typeOf<bool>(); break;
-      case Value::Kind::Integer: t = typeOf<long>(); break;
-      case Value::Kind::Real: t = typeOf<double>(); break;
-      case Value::Kind::String: t = typeOf<std::string>(); break;
-      default: break;
-    }
-    e = &createEntry(key, t);
+void Blackboard::write(Entry& e, Value v, Time stamp, const TypeRef& as) {
+  // BT.CPP's type lock: "once declared, the type of a port shall not change".
+  if (as && as->strongly_typed && (!e.type || !e.type->strongly_typed)) e.type = as;
+  write(e, std::move(v), stamp);
+}
+
+namespace {
+/// The type a dynamically typed value declares: its kind, or none for objects and nothing.
+TypeRef typeOfKind(const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Bool: return typeOf<bool>();
+    case Value::Kind::Integer: return typeOf<long>();
+    case Value::Kind::Real: return typeOf<double>();
+    case Value::Kind::String: return typeOf<std::string>();
+    default: return nullptr;
   }
-  write(*e, std::move(v), stamp);
+}
+}  // namespace
+
+void Blackboard::set(std::string_view key, Value v, Time stamp) {
+  const TypeRef as = typeOfKind(v);
+  Entry* e = getEntry(key);
+  if (!e) e = &createEntry(key, as ? as : anyType());
+  try {
+    write(*e, std::move(v), stamp);  // a dynamic value locks nothing, as BT.CPP's set<Any>
+  } catch (const ConversionError& ex) {
+    throw ConversionError(fmt::format("Blackboard::set({}): the entry has type [{}]: {}", key, e->type->name, ex.what()));
+  }
+}
+
+void Blackboard::setTyped(std::string_view key, Value v, const TypeRef& as, bool untyped_when_new) {
+  if (!as) {
+    set(key, std::move(v));
+    return;
+  }
+  Entry* e = getEntry(key);
+  if (!e) e = &createEntry(key, untyped_when_new ? anyType() : as);
+  else if (!e->type || !e->type->strongly_typed) e->type = as;
+  try {
+    write(*e, std::move(v), {});
+  } catch (const ConversionError& ex) {
+    throw ConversionError(fmt::format("Blackboard::set({}): once declared, the type of an entry shall not change: it has type [{}], written [{}]: {}", key,
+                                      e->type->name, as->name, ex.what()));
+  }
 }
 
 void Blackboard::addSubtreeRemapping(std::string internal, std::string external) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <unordered_set>
@@ -75,12 +76,30 @@ NodeStatus Tree::tickRoot(bool exactly_once) {
   if (!root) throw Error("the tree is empty");
   context_->wake_up = false;
   NodeStatus s = root->executeTick();
+  std::size_t reticks = 0;
   while (!exactly_once && s == NodeStatus::Running && context_->wake_up) {
+    if (++reticks > kMaxWakeUpTicks) throw livelock();
     context_->wake_up = false;
     s = root->executeTick();
   }
   if (isCompleted(s)) root->resetStatus();
   return s;
+}
+
+Error Tree::livelock() {
+  // Name the innermost running nodes (the ones asking to be woken up), then stop everything.
+  std::string running;
+  std::size_t shown = 0;
+  for (const auto& n : nodes_) {
+    if (n->status() != NodeStatus::Running) continue;
+    const bool leafmost = std::none_of(n->children().begin(), n->children().end(), [](const TreeNode* c) { return c->status() == NodeStatus::Running; });
+    if (!leafmost) continue;
+    if (shown++ < 4) running += fmt::format("{}{} ({})", running.empty() ? "" : ", ", n->fullPath(), n->registrationId());
+  }
+  haltTree();
+  return Error(fmt::format("tickOnce: the tree asked to be ticked again at once more than {} times without completing, a livelock (asynchronous children "
+                           "of a reactive node halting each other?); running: {}; the tree was halted",
+                           kMaxWakeUpTicks, running.empty() ? "none" : running));
 }
 
 NodeStatus Tree::tickOnce() { return tickRoot(false); }
@@ -137,6 +156,15 @@ struct BehaviorTreeFactory::Impl {
   std::map<std::string, PortsList, std::less<>> subtree_models;
   std::string main_tree;
   bool have_main = false;
+  /// The tree the last top-level document asks for: its main_tree_to_execute, or its only tree
+  /// ("" when it has several and names none), as BT.CPP's createTreeFromText resolves it.
+  std::string last_main;
+  /// What createTreeFrom{Text,File} creates: never the main tree of an earlier document.
+  std::string lastMainTree(const std::string& source) const {
+    if (!last_main.empty()) return last_main;
+    if (trees.size() == 1) return trees.begin()->first;
+    throw TreeError(fmt::format("{}: [main_tree_to_execute] was not specified correctly: the document has several trees and names none", source));
+  }
   std::vector<std::string> warnings;
 
   void load(std::unique_ptr<LoadedDocument> doc, std::vector<std::filesystem::path>& stack, bool first);
@@ -220,7 +248,11 @@ class TreeBuilder {
       return;
     }
     auto mit = f_.registered.find(type_id);
-    if (mit == f_.registered.end()) fail(doc, e, "Node not recognized: " + type_id);
+    if (mit == f_.registered.end()) {
+      // Registered IDs are valid names, so an invalid one can only be found here.
+      if (const std::string bad = modelNameError(type_id); !bad.empty()) fail(doc, e, fmt::format("{}: {}", describe(), bad));
+      fail(doc, e, "Node not recognized: " + type_id);
+    }
     const auto& manifest = mit->second.manifest;
     if (generic && *generic != manifest->kind)
       fail(doc, e, fmt::format("{}: '{}' is registered as a {}, not a {}", describe(), type_id, toString(manifest->kind), tag));
@@ -231,6 +263,7 @@ class TreeBuilder {
       case NodeKind::Control:
         if (children == 0) fail(doc, e, fmt::format("The node '{}' must have 1 or more children", type_id));
         if (type_id == "TryCatch" && children < 2) fail(doc, e, "The node 'TryCatch' must have at least 2 children");
+        if (type_id == "ReactiveSequence") checkAsyncChildren(e, doc);
         break;
       default:
         if (children != 0) fail(doc, e, fmt::format("The node '{}' must not have any child", type_id));
@@ -305,6 +338,21 @@ class TreeBuilder {
     for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) node(c, doc, bb, raw, prefix, sub_index, ancestors, depth + 1);
   }
 
+  /// BT.CPP's rule: two AsyncSequence children of a ReactiveSequence would halt each other
+  /// forever (each yields, and the reactive parent then halts the other).
+  void checkAsyncChildren(const xml::XMLElement* e, const LoadedDocument* doc) const {
+    int first_line = 0;
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const char* id = parseNodeKind(c->Name()) ? c->Attribute("ID") : c->Name();
+      if (!id || std::string_view(id) != "AsyncSequence") continue;
+      if (first_line == 0) {
+        first_line = c->GetLineNum();
+        continue;
+      }
+      fail(doc, e, fmt::format("A ReactiveSequence cannot have more than one async child (AsyncSequence at lines {} and {})", first_line, c->GetLineNum()));
+    }
+  }
+
   void conditionAttribute(NodeConfig& config, const std::string& an, const std::string& av, const LoadedDocument* doc, const xml::XMLElement* e, const std::string& desc) {
     auto parse = [&](std::optional<Script>& slot) {
       try {
@@ -338,6 +386,7 @@ class TreeBuilder {
                    std::vector<std::string>& ancestors, NodeConfig config, const std::string& id, const std::string& instance_name, int children,
                    const std::string& desc) {
     if (children != 0) fail(doc, e, fmt::format("<SubTree> with ID '{}' should not have any child", id));
+    if (const std::string bad = modelNameError(id); !bad.empty()) fail(doc, e, fmt::format("{}: {}", desc, bad));
     auto child_bb = Blackboard::create(bb);
     bool autoremap = false;
     std::vector<std::pair<std::string, std::string>> remap;
@@ -385,9 +434,14 @@ class TreeBuilder {
         double d = 0;
         const char* first = value.data();
         const char* last = value.data() + value.size();
-        if (!value.empty() && value.find_first_of(".eE") == std::string::npos && std::from_chars(first, last, i).ptr == last) v = Value(i);
-        else if (const auto r = std::from_chars(first, last, d); !value.empty() && r.ec == std::errc() && r.ptr == last) v = Value(d);
-        child_bb->set(port, v);
+        if (!value.empty() && value.find_first_of(".eE") == std::string::npos && std::from_chars(first, last, i).ptr == last) {
+          // As BT.CPP: an `int` entry when the value fits, so int ports can read it.
+          if (i >= std::numeric_limits<int>::min() && i <= std::numeric_limits<int>::max()) child_bb->set(port, static_cast<int>(i));
+          else child_bb->set(port, i);
+        } else {
+          if (const auto r = std::from_chars(first, last, d); !value.empty() && r.ec == std::errc() && r.ptr == last) v = Value(d);
+          child_bb->set(port, v);
+        }
       }
       config.ports.push_back(std::move(b));
     }
@@ -426,6 +480,8 @@ void BehaviorTreeFactory::Impl::verify(const LoadedDocument& d) {
   for (auto* t = root->FirstChildElement("BehaviorTree"); t; t = t->NextSiblingElement("BehaviorTree")) {
     const char* id = t->Attribute("ID");
     if ((!id || !*id) && trees_here > 1) throw TreeError(fmt::format("{}: The tag <BehaviorTree> must have the attribute [ID]", where(&d, t->GetLineNum())));
+    if (id && *id)
+      if (const std::string bad = modelNameError(id); !bad.empty()) throw TreeError(fmt::format("{}: <BehaviorTree ID=\"{}\">: {}", where(&d, t->GetLineNum()), id, bad));
     if (id && manifests.count(id)) throw TreeError(fmt::format("{}: The attribute [ID] of tag <BehaviorTree> must not use the name of a registered Node", where(&d, t->GetLineNum())));
     int children = 0;
     for (auto* c = t->FirstChildElement(); c; c = c->NextSiblingElement()) ++children;
@@ -480,6 +536,7 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
       for (auto* p = m->FirstChildElement(); p; p = p->NextSiblingElement()) {
         const char* pn = p->Attribute("name");
         if (!pn) throw TreeError(fmt::format("{}:{}: Missing attribute [name] in port (SubTree model)", file, p->GetLineNum()));
+        if (const std::string bad = portNameError(pn); !bad.empty()) throw TreeError(fmt::format("{}:{}: <SubTree ID=\"{}\"> model: {}", file, p->GetLineNum(), id, bad));
         PortInfo info;
         info.name = pn;
         const std::string_view tag = p->Name();
@@ -491,11 +548,17 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
       subtree_models[id] = std::move(ports);
     }
   }
-  int unnamed = 0;
+  int unnamed = 0, here = 0;
+  std::string only_tree;
   for (auto* t = root->FirstChildElement("BehaviorTree"); t; t = t->NextSiblingElement("BehaviorTree")) {
     const char* id = t->Attribute("ID");
     const std::string name = id && *id ? std::string(id) : "BehaviorTree_" + std::to_string(unnamed++);
     trees[name] = TreeSource{t, d.get()};
+    if (++here == 1) only_tree = name;
+  }
+  if (first) {
+    const char* main = root->Attribute("main_tree_to_execute");
+    last_main = main ? std::string(main) : here == 1 ? only_tree : std::string();
   }
   if (first && !have_main) {
     have_main = true;
@@ -506,6 +569,12 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
     }
   }
   documents.push_back(std::move(d));
+  if (first) {
+    // Documents none of whose trees are registered any more (all redefined by later ones) go.
+    std::unordered_set<const LoadedDocument*> used;
+    for (const auto& [name, src] : trees) used.insert(src.document);
+    documents.erase(std::remove_if(documents.begin(), documents.end(), [&](const auto& doc) { return !used.count(doc.get()); }), documents.end());
+  }
 }
 
 // ---- the factory's interface ---------------------------------------------------------------------
@@ -549,6 +618,7 @@ BehaviorTreeFactory::~BehaviorTreeFactory() = default;
 void BehaviorTreeFactory::registerBuilder(NodeManifest manifest, Builder builder) {
   if (manifest.id.empty()) throw Error("a node type needs an ID");
   if (parseNodeKind(manifest.id)) throw Error(fmt::format("'{}' cannot be registered: it is one of the XML's generic tags", manifest.id));
+  if (const std::string bad = modelNameError(manifest.id); !bad.empty()) throw Error(fmt::format("'{}' cannot be registered: {}", manifest.id, bad));
   for (const auto& p : manifest.ports)
     if (!isAllowedPortName(p.name)) throw Error(fmt::format("node type '{}': '{}' is not an allowed port name", manifest.id, p.name));
   const std::string id = manifest.id;
@@ -654,6 +724,7 @@ void BehaviorTreeFactory::clearRegisteredBehaviorTrees() {
   impl_->documents.clear();
   impl_->subtree_models.clear();
   impl_->main_tree.clear();
+  impl_->last_main.clear();
   impl_->have_main = false;
 }
 
@@ -671,18 +742,15 @@ Tree BehaviorTreeFactory::createTree(const std::string& tree_id, Blackboard::Ptr
 }
 
 Tree BehaviorTreeFactory::createTreeFromText(const std::string& xml_text, Blackboard::Ptr blackboard) {
-  if (!impl_->trees.empty() || impl_->have_main) {
-    // As BT.CPP: the trees of this document only.
-    clearRegisteredBehaviorTrees();
-  }
+  // As BT.CPP 4.10: the document joins the trees registered before (its subtrees may be
+  // among them), and the tree created is the one it names or its only one.
   registerBehaviorTreeFromText(xml_text);
-  return createTree({}, std::move(blackboard));
+  return createTree(impl_->lastMainTree("<text>"), std::move(blackboard));
 }
 
 Tree BehaviorTreeFactory::createTreeFromFile(const std::filesystem::path& path, Blackboard::Ptr blackboard) {
-  if (!impl_->trees.empty() || impl_->have_main) clearRegisteredBehaviorTrees();
   registerBehaviorTreeFromFile(path);
-  return createTree({}, std::move(blackboard));
+  return createTree(impl_->lastMainTree(path.lexically_normal().string()), std::move(blackboard));
 }
 
 const std::map<std::string, NodeManifest, std::less<>>& BehaviorTreeFactory::manifests() const { return impl_->manifests; }

@@ -132,7 +132,7 @@ Expected<Value> TreeNode::inputValue(std::string_view port, const TypeRef& want)
   return *b->parsed;
 }
 
-Expected<bool> TreeNode::outputValue(std::string_view port, Value v) {
+Expected<bool> TreeNode::outputValue(std::string_view port, Value v, const TypeRef& as) {
   const PortBinding* b = binding(port);
   if (!b) return PortError{fmt::format("node [{}] has no output port [{}] set", name_, port)};
   if (b->info && b->info->direction == PortDirection::Input) return PortError{fmt::format("node [{}]: [{}] is an input port", name_, port)};
@@ -140,9 +140,9 @@ Expected<bool> TreeNode::outputValue(std::string_view port, Value v) {
   if (!e && !b->key.empty()) e = &config_.blackboard->createEntry(b->key, b->info ? b->info->type : anyType());
   if (!e) return PortError{fmt::format("node [{}] output port [{}] is not a blackboard reference ('{}')", name_, port, b->literal)};
   try {
-    Blackboard::write(*e, std::move(v), now());
+    Blackboard::write(*e, std::move(v), now(), as);
   } catch (const ConversionError& ex) {
-    return PortError{fmt::format("node [{}] port [{}] -> [{}]: {}", name_, port, b->key, ex.what())};
+    return PortError{fmt::format("node [{}] port [{}] -> [{}] (type [{}]): {}", name_, port, b->key, e->type ? e->type->name : "?", ex.what())};
   }
   return true;
 }

@@ -32,7 +32,7 @@ void addClutterBox(World& w, const BoxSpec& b, const std::filesystem::path& file
 
 }  // namespace
 
-Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint64_t> seed) {
+Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint64_t> seed, ScenarioLoadOptions options) {
   Scenario s;
   s.file = file;
   const YAML::Node root = parseYamlFile(file);
@@ -44,7 +44,7 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
   s.world = buildWorld(arena, arena_file);
   const RandomStream trial(s.spec.seed);
 
-  for (std::size_t i = 0; i < s.spec.clutter.size(); ++i)
+  for (std::size_t i = 0; options.clutter && i < s.spec.clutter.size(); ++i)
     addClutterBox(s.world, s.spec.clutter[i], file, lineOf(root["clutter"], i), "clutter[" + std::to_string(i) + "]");
 
   // Fires: every candidate site of the arena must be valid, so that any draw is.
@@ -114,7 +114,8 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
                      "unknown arena material '" + rc.material + "'");
   auto rng = trial.child("clutter").at(0);
   int placed = 0;
-  for (int attempt = 0; placed < rc.count && attempt < 1000 * rc.count; ++attempt) {
+  const int wanted = options.clutter ? rc.count : 0;
+  for (int attempt = 0; placed < wanted && attempt < 1000 * wanted; ++attempt) {
     const double sx = rc.min_size_m + (rc.max_size_m - rc.min_size_m) * rng.uniform();
     const double sy = rc.min_size_m + (rc.max_size_m - rc.min_size_m) * rng.uniform();
     const double sz = 0.4 + (rc.max_height_m - 0.4) * rng.uniform();
@@ -138,7 +139,7 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
     b.material = rc.material;
     addClutterBox(s.world, b, file, 0, "random_clutter");
   }
-  if (placed < rc.count)
+  if (placed < wanted)
     throw ParamError(file, rc_line, "random_clutter.count",
                      fmt::format("only {} of {} clutter boxes fit in the region with the clearance asked", placed, rc.count));
   return s;

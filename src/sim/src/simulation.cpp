@@ -227,7 +227,11 @@ void Simulation::start() {
     scheduleEvery(secondsToDuration(1.0 / prof.imu.rate_hz), phase, [this, r] {
       if (r->crashed) return;
       const Pose3 p = r->pose();
-      const Eigen::Vector3d w(0, 0, r->uav ? r->uav->yawRate() : r->ugv->yawRate());
+      // The gyro measures every body rate (a UAV tilts as it accelerates): from the pose 10 ms ago.
+      const Pose3 before = r->poseAt(network_->now() - std::chrono::milliseconds(10));
+      const Eigen::AngleAxisd turn(before.linear().transpose() * p.linear());
+      const Eigen::Vector3d w = turn.angle() > 0 ? Eigen::Vector3d(turn.axis() * turn.angle() / 0.01)
+                                                 : Eigen::Vector3d(0, 0, r->uav ? r->uav->yawRate() : r->ugv->yawRate());
       const Eigen::Vector3d a = r->uav ? r->uav->acceleration() : Eigen::Vector3d::Zero();
       auto m = r->imu->measure(p, w, a, network_->now(), r->imu_count++);
       m.header.frame_id = r->spec.name + "/imu";

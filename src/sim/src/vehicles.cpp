@@ -42,6 +42,7 @@ void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) 
   if (mode_ == Mode::Landed) {
     velocity_.setZero();
     acceleration_.setZero();
+    tilt_acceleration_.setZero();
     yaw_rate_ = 0;
     return;
   }
@@ -59,6 +60,9 @@ void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) 
     velocity_[k] = lagTowards(velocity_[k], target[k], dt, params_.time_constant_s, params_.max_acceleration);
   }
   acceleration_ = (velocity_ - before) / dt;
+  const double tau = params_.attitude_time_constant_s;
+  tilt_acceleration_ = tau > 0 ? Eigen::Vector3d(tilt_acceleration_ + (acceleration_ - tilt_acceleration_) * (1.0 - std::exp(-dt / tau)))
+                               : acceleration_;
   yaw_rate_ = lagTowards(yaw_rate_, target_yaw_rate, dt, params_.time_constant_s, 4.0);
   position_ += (velocity_ + params_.gust_response * gust) * dt;
   yaw_ = wrapAngle(yaw_ + yaw_rate_ * dt);
@@ -82,7 +86,7 @@ void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) 
 Pose3 UavDynamics::pose() const {
   // Tilt to produce the horizontal acceleration: a forward acceleration pitches the nose down
   // (positive pitch, REP 103), a leftward one rolls right-side up (negative roll).
-  const Eigen::Vector3d a_body = Eigen::AngleAxisd(-yaw_, Eigen::Vector3d::UnitZ()) * acceleration_;
+  const Eigen::Vector3d a_body = Eigen::AngleAxisd(-yaw_, Eigen::Vector3d::UnitZ()) * tilt_acceleration_;
   const double pitch = std::atan2(a_body.x(), kGravity);
   const double roll = -std::atan2(a_body.y(), kGravity);
   return makePose(position_.x(), position_.y(), position_.z(), roll, pitch, yaw_);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -34,17 +35,23 @@ class Blackboard : public std::enable_shared_from_this<Blackboard> {
   /// The entry for `key` here or where the scoping rules send it; null when there is none.
   Entry* getEntry(std::string_view key);
   const Entry* getEntry(std::string_view key) const { return const_cast<Blackboard*>(this)->getEntry(key); }
-  /// Creates the entry (where the scoping rules put it) or returns the existing one. An existing
-  /// entry of another strong type is an error unless one of them is a string (literals convert).
+  /// Creates the entry (where the scoping rules put it) or returns the existing one. A key this
+  /// blackboard holds itself (a SubTree literal) wins over remapping and _autoremap, as in
+  /// BT.CPP. An existing entry of another strong type is an error unless one of them is a
+  /// string (literals convert).
   Entry& createEntry(std::string_view key, TypeRef type);
 
-  /// Writes `v` converted to the entry's type (creating the entry with `v`'s type if needed).
+  /// Writes `v` converted to the entry's type, creating the entry with `v`'s kind (bool,
+  /// integer, double, string) as its type if needed; an existing untyped entry stays untyped
+  /// (BT.CPP's set<Any>). Throws ConversionError naming the key when `v` does not convert.
   void set(std::string_view key, Value v, Time stamp = {});
+  /// BT.CPP's Blackboard::set<T>: a new entry gets type T (a string: no strong type, so the
+  /// first typed port or set claims it); an existing entry without a strong type is locked to T;
+  /// then `v` must convert to the entry's type (else ConversionError naming the key).
   template <class T>
   void set(std::string_view key, T v) {
-    Entry* e = getEntry(key);
-    if (!e) e = &createEntry(key, typeOf<T>());
-    write(*e, makeValue(std::move(v)), {});
+    constexpr bool dynamic = std::is_same_v<T, Value>;
+    setTyped(key, makeValue(std::move(v)), dynamic ? TypeRef{} : typeOf<T>(), !dynamic && std::is_same_v<T, std::string>);
   }
   /// The value of `key` as T, or nullopt when there is no such entry or it is empty.
   template <class T>
@@ -57,6 +64,9 @@ class Blackboard : public std::enable_shared_from_this<Blackboard> {
   /// Stores `v` in `e`, converted to its type; throws ConversionError naming nothing (callers add
   /// the key and node).
   static void write(Entry& e, Value v, Time stamp);
+  /// The same for a write of C++ type `as` (setOutput<T>, set<T>): an entry without a strong
+  /// type is locked to `as` first (null `as`: a dynamically typed write, nothing is locked).
+  static void write(Entry& e, Value v, Time stamp, const TypeRef& as);
 
   void addSubtreeRemapping(std::string internal, std::string external);
   void enableAutoRemapping(bool on) { autoremap_ = on; }
@@ -68,6 +78,8 @@ class Blackboard : public std::enable_shared_from_this<Blackboard> {
 
  private:
   explicit Blackboard(Ptr parent) : parent_(std::move(parent)) {}
+  /// set<T>'s body: `as` the written type (null: dynamic), `untyped_when_new` for strings.
+  void setTyped(std::string_view key, Value v, const TypeRef& as, bool untyped_when_new);
   struct Hash {
     using is_transparent = void;
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }

@@ -69,6 +69,12 @@ struct NodeManifest {
 /// not one of the reserved attributes (name, ID, _autoremap, the pre/post conditions).
 bool isAllowedPortName(std::string_view name);
 bool isReservedAttribute(std::string_view name);
+/// Why BT.CPP 4.10 refuses `name` as a node type, tree or SubTree ID (empty, the reserved
+/// `Root` or `root`, a space, period or other character that breaks XML or paths), or "".
+std::string modelNameError(std::string_view name);
+/// Why BT.CPP 4.10 refuses `name` as a port of a SubTree model (empty, a digit first, a
+/// forbidden character, a reserved attribute such as `name`, `ID` or `_skipIf`), or "".
+std::string portNameError(std::string_view name);
 /// "{key}" -> "key"; nullopt when `value` is not a blackboard reference. "{=}" means the port's
 /// own name.
 std::optional<std::string_view> blackboardKey(std::string_view value, std::string_view port_name);

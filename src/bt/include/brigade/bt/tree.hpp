@@ -32,8 +32,15 @@ class Tree {
   Blackboard::Ptr rootBlackboard() const { return subtrees_.empty() ? nullptr : subtrees_.front().blackboard; }
   TreeNode* nodeByUid(std::uint16_t uid) const { return uid >= 1 && uid <= nodes_.size() ? nodes_[uid - 1u].get() : nullptr; }
 
+  /// Re-ticks one tickOnce() may make on wake-ups. A legitimate chain makes one per child that
+  /// completed at once (a Repeat of 1000 synchronous cycles makes 1000); more than this is a
+  /// livelock (e.g. asynchronous children of a reactive node halting each other), which BT.CPP
+  /// spins on forever and this engine reports.
+  static constexpr std::size_t kMaxWakeUpTicks = 100000;
+
   /// One tick of the root, then again at once while a node asked to be woken up and the root
-  /// is RUNNING (BT.CPP's tickOnce). A completed root is reset to IDLE.
+  /// is RUNNING (BT.CPP's tickOnce). A completed root is reset to IDLE. After kMaxWakeUpTicks
+  /// re-ticks the tree is halted and an Error names the nodes that were running.
   NodeStatus tickOnce();
   /// Exactly one tick, whatever wake-ups were asked for.
   NodeStatus tickExactlyOnce();
@@ -57,6 +64,7 @@ class Tree {
  private:
   friend class TreeBuilder;
   NodeStatus tickRoot(bool exactly_once);
+  Error livelock();
   std::unique_ptr<TreeContext> context_;
   std::vector<std::unique_ptr<TreeNode>> nodes_;
   std::vector<Subtree> subtrees_;

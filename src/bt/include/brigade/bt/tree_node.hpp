@@ -150,7 +150,8 @@ class TreeNode {
   std::optional<NodeStatus> checkPreConditions();
   void runPostConditions(NodeStatus s);
   Expected<Value> inputValue(std::string_view port, const TypeRef& want) const;
-  Expected<bool> outputValue(std::string_view port, Value v);
+  /// `as`: the C++ type written (null for a Value), which locks an entry without a strong type.
+  Expected<bool> outputValue(std::string_view port, Value v, const TypeRef& as);
 
   std::string name_;
   std::string registration_id_;
@@ -171,7 +172,8 @@ Expected<T> TreeNode::getInput(std::string_view port) const {
 
 template <class T>
 Expected<bool> TreeNode::setOutput(std::string_view port, const T& value) {
-  return outputValue(port, makeValue<T>(value));
+  if constexpr (std::is_same_v<T, Value>) return outputValue(port, value, nullptr);
+  else return outputValue(port, makeValue<T>(value), typeOf<T>());
 }
 
 }  // namespace brigade::bt

@@ -12,11 +12,17 @@
 
 namespace brigade::msgs {
 
+/// How much a localizer trusts its pose: converged (one tight hypothesis that fits the map),
+/// uncertain (spread out or a mediocre fit), lost (nothing fits: re-localizing).
+enum class LocalizationHealth : std::uint8_t { Converged, Uncertain, Lost };
+
 /// A pose in header.frame_id (geometry_msgs/PoseStamped with covariance of x y z roll pitch yaw).
 struct Pose {
   Header header;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  /// Poses that do not come from a filter (a survey, ground truth) count as converged.
+  LocalizationHealth health = LocalizationHealth::Converged;
 };
 
 /// Pose of child_frame_id in header.frame_id plus velocity in the child frame (nav_msgs/Odometry).
@@ -27,6 +33,10 @@ struct Odometry {
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  /// False when the estimator could not constrain every degree of freedom (a corridor, an empty
+  /// or degenerate scan): the pose is then a prediction, not a measurement; consumers should lean
+  /// on other sensors.
+  bool reliable = true;
 };
 
 struct Path {

@@ -188,9 +188,16 @@ struct Scenario {
   std::vector<Fire> fires;
 };
 
+struct ScenarioLoadOptions {
+  /// false: the per-trial clutter (fixed and random) is left out, as for the mapping flight,
+  /// which happens before the trial.
+  bool clutter = true;
+};
+
 /// Loads a scenario, its arena and its robot profiles; places fires (drawn or fixed) and clutter;
 /// checks that robots start in free space, names are unique, fires sit on surfaces. Errors name
 /// the file and key. `seed` overrides the file's seed (fires and clutter are drawn from it).
-Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint64_t> seed = std::nullopt);
+Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint64_t> seed = std::nullopt,
+                      ScenarioLoadOptions options = {});
 
 }  // namespace brigade::sim

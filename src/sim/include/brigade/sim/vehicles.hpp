@@ -24,6 +24,9 @@ struct UavDynamicsParams {
   double landing_speed = 0.5;
   double gust_response = 0.3;  ///< fraction of the gust velocity the velocity loop lets through
   double radius_m = 0.6;       ///< collision sphere
+  /// The attitude loop's lag: the tilt follows the acceleration it produces this much later (a
+  /// multirotor does not tilt by 0.25 rad within one physics step).
+  double attitude_time_constant_s = 0.15;
   void visit(ParamVisitor& v) {
     v.value("max_horizontal_speed", max_horizontal_speed, "horizontal speed limit [m/s]", positive<double>());
     v.value("max_vertical_speed", max_vertical_speed, "vertical speed limit [m/s]", positive<double>());
@@ -35,6 +38,7 @@ struct UavDynamicsParams {
     v.value("landing_speed", landing_speed, "descent speed of the automatic landing [m/s]", positive<double>());
     v.value("gust_response", gust_response, "fraction of gusts not rejected", {.min = 0.0, .max = 1.0});
     v.value("radius_m", radius_m, "collision radius [m]", positive<double>());
+    v.value("attitude_time_constant_s", attitude_time_constant_s, "lag of the tilt behind the acceleration [s]", {.min = 0.0, .max = 2.0});
   }
 };
 
@@ -65,6 +69,7 @@ class UavDynamics {
   UavDynamicsParams params_;
   Mode mode_ = Mode::Landed;
   Eigen::Vector3d position_, velocity_ = Eigen::Vector3d::Zero(), acceleration_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tilt_acceleration_ = Eigen::Vector3d::Zero();  ///< what the attitude shows (lagged)
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();
   double yaw_, yaw_rate_ = 0, commanded_yaw_rate_ = 0;
   double takeoff_target_z_ = 0;

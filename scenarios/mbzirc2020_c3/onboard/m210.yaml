@@ -1,0 +1,15 @@
+# What the m210's software knows about itself (the robot reads this, never the simulator's profile).
+# Mountings are on base_link (x forward, y left, z up); roll/pitch/yaw in degrees, Z-Y-X.
+platform: m210
+kind: uav
+lidar:
+  offset: [0.0, 0.0, 0.3]
+  roll_pitch_yaw_deg: [0.0, 0.0, 0.0]
+imu:
+  offset: [0.0, 0.0, 0.0]
+  roll_pitch_yaw_deg: [0.0, 0.0, 0.0]
+odometry_source: loam
+# LOAM: A-LOAM's parameters are the defaults (brigade::odometry::OdometryParams); override here.
+odometry:
+  deskew: true
+odometry_compute: {mean_ms: 25.0, jitter_ms: 5.0, min_ms: 10.0}

@@ -1,0 +1,41 @@
+#pragma once
+// What a robot knows about itself: its onboard configuration,
+// scenarios/<arena>/onboard/<platform>.yaml. The sensors' mounting here is what the robot was
+// told (its calibration); the simulator's profile holds the truth, which may differ.
+
+#include <filesystem>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "brigade/comm/compute_stage.hpp"
+#include "brigade/core/angles.hpp"
+#include "brigade/core/params.hpp"
+#include "brigade/odometry/params.hpp"
+
+namespace brigade::robot {
+
+/// A sensor's pose on the body (base_link): position, then Z-Y-X roll/pitch/yaw in degrees.
+struct Mounting {
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  Eigen::Vector3d roll_pitch_yaw_deg = Eigen::Vector3d::Zero();
+  Pose3 pose() const;
+  void visit(ParamVisitor& v);
+};
+
+struct OnboardConfig {
+  std::string platform = "m210";  ///< m600, m210 or siar
+  std::string kind = "uav";       ///< uav or ugv
+  Mounting lidar;
+  Mounting imu;
+  std::string odometry_source = "loam";  ///< loam (the LOAM node) or simulated (the simulator's stand-in)
+  odometry::OdometryParams odometry;
+  /// What one LOAM scan costs on the robot's computer (charged in simulated time).
+  comm::ComputeLatency odometry_compute{.mean_ms = 25.0, .jitter_ms = 5.0, .min_ms = 10.0};
+  void visit(ParamVisitor& v);
+};
+
+/// Reads and validates an onboard file; ParamError names the file, line and key.
+OnboardConfig loadOnboardConfig(const std::filesystem::path& file);
+
+}  // namespace brigade::robot

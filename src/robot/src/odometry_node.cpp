@@ -1,0 +1,87 @@
+#include "brigade/robot/odometry_node.hpp"
+
+namespace brigade::robot {
+
+OdometryNode::OdometryNode(comm::Bus& bus, std::string robot, const OnboardConfig& config, const Pose3& start_pose,
+                           const RandomStream& latency_stream)
+    : bus_(&bus),
+      robot_(std::move(robot)),
+      imu_mounting_(config.imu.pose()),
+      odometry_(config.odometry, config.lidar.pose(), start_pose),
+      compute_(bus, config.odometry_compute, latency_stream) {
+  scan_sub_ = bus.subscribe<msgs::PointCloud>(robot_ + "/lidar/points", [this](const msgs::PointCloud& m) { onScan(m); });
+  imu_sub_ = bus.subscribe<msgs::Imu>(robot_ + "/imu", [this](const msgs::Imu& m) {
+    // The body's orientation and rates from the sensor's: R_world_body = R_world_imu * R_imu_body.
+    const Eigen::Matrix3d R = imu_mounting_.linear();
+    imu_.push_back({m.header.stamp.seconds(), Eigen::Quaterniond(m.orientation.toRotationMatrix() * R.transpose()),
+                    R * m.angular_velocity});
+    while (imu_.size() > 2 && imu_.back().t - imu_.front().t > 2.0) imu_.pop_front();
+  });
+}
+
+std::optional<Eigen::Matrix3d> OdometryNode::integrateGyro(double from, double to) const {
+  if (imu_.empty() || imu_.front().t > from || to <= from) return std::nullopt;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  for (std::size_t i = 0; i < imu_.size(); ++i) {
+    const double a = std::max(from, imu_[i].t);
+    const double b = std::min(to, i + 1 < imu_.size() ? imu_[i + 1].t : to);
+    if (b <= a) continue;
+    const Eigen::Vector3d w = imu_[i].rate * (b - a);
+    if (w.norm() > 0) R = R * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  }
+  return R;
+}
+
+std::optional<Eigen::Quaterniond> OdometryNode::orientationAt(double t) const {
+  if (imu_.empty()) return std::nullopt;
+  const ImuSample* best = &imu_.front();
+  for (const auto& s : imu_)
+    if (std::abs(s.t - t) < std::abs(best->t - t)) best = &s;
+  return best->orientation;
+}
+
+void OdometryNode::onScan(const msgs::PointCloud& scan) {
+  const double stamp_s = scan.header.stamp.seconds();
+  odometry::ImuInput imu;
+  imu.orientation = orientationAt(stamp_s);
+  if (last_scan_stamp_ >= 0) imu.since_last_scan = integrateGyro(last_scan_stamp_, stamp_s);
+  double sweep = 0;
+  for (float t : scan.time) sweep = std::max(sweep, static_cast<double>(t));
+  if (sweep > 0) {
+    imu.sweep_s = sweep;
+    imu.over_sweep = integrateGyro(stamp_s, stamp_s + sweep);
+  }
+  last_scan_stamp_ = stamp_s;
+  const auto est = odometry_.process(scan, stamp_s, imu);
+  ++stats_.scans;
+  stats_.unreliable += !est.reliable;
+  stats_.total_ms += est.total_ms;
+  stats_.ms_per_scan.push_back(est.total_ms);
+  stats_.last = est;
+
+  msgs::Odometry odom;
+  odom.header.stamp = scan.header.stamp;
+  odom.header.frame_id = "map";
+  odom.child_frame_id = robot_ + "/base_link";
+  odom.pose = est.pose;
+  odom.linear_velocity = est.linear_velocity;
+  odom.angular_velocity = est.angular_velocity;
+  odom.reliable = est.reliable;
+  // A nominal LOAM covariance, inflated where a direction went unmeasured.
+  const double sp = est.reliable ? 0.02 : 1.0, sr = est.reliable ? 0.002 : 0.1;
+  odom.covariance.diagonal() << sp * sp, sp * sp, sp * sp, sr * sr, sr * sr, sr * sr;
+
+  msgs::PointCloud registered;
+  registered.header.stamp = scan.header.stamp;
+  registered.header.frame_id = "map";
+  registered.points = odometry_.registeredScan();
+
+  comm::Bus* bus = bus_;
+  const std::string robot = robot_;
+  compute_.runWhenDone([bus, robot, odom = std::move(odom), registered = std::move(registered)]() mutable {
+    bus->publish(robot + "/odom", std::move(odom));
+    bus->publish(robot + "/lidar/registered", std::move(registered));
+  });
+}
+
+}  // namespace brigade::robot

@@ -1,0 +1,33 @@
+#include "brigade/robot/onboard_config.hpp"
+
+#include <cmath>
+
+namespace brigade::robot {
+
+Pose3 Mounting::pose() const {
+  const double k = kPi / 180.0;
+  return makePose(offset.x(), offset.y(), offset.z(), roll_pitch_yaw_deg.x() * k, roll_pitch_yaw_deg.y() * k,
+                  roll_pitch_yaw_deg.z() * k);
+}
+
+void Mounting::visit(ParamVisitor& v) {
+  v.value("offset", offset, "position on the body (base_link) [m]");
+  v.value("roll_pitch_yaw_deg", roll_pitch_yaw_deg, "orientation on the body, Z-Y-X [deg]");
+  for (int i = 0; i < 3; ++i)
+    v.check(std::isfinite(offset[i]) && std::isfinite(roll_pitch_yaw_deg[i]) && std::abs(roll_pitch_yaw_deg[i]) <= 360.0,
+            "roll_pitch_yaw_deg", "must be finite, within +-360 deg");
+}
+
+void OnboardConfig::visit(ParamVisitor& v) {
+  v.choice("platform", platform, "the airframe or vehicle", {"m600", "m210", "siar"});
+  v.choice("kind", kind, "aerial or ground robot", {"uav", "ugv"});
+  v.group("lidar", lidar, "the OS1-16's mounting");
+  v.group("imu", imu, "the IMU's mounting");
+  v.choice("odometry_source", odometry_source, "who publishes <robot>/odom", {"loam", "simulated"});
+  v.group("odometry", odometry, "LIDAR odometry and mapping (LOAM)");
+  v.group("odometry_compute", odometry_compute, "onboard time of one LOAM scan");
+}
+
+OnboardConfig loadOnboardConfig(const std::filesystem::path& file) { return loadParams<OnboardConfig>(file); }
+
+}  // namespace brigade::robot
