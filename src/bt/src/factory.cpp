@@ -78,7 +78,7 @@ NodeStatus Tree::tickRoot(bool exactly_once) {
   NodeStatus s = root->executeTick();
   std::size_t reticks = 0;
   while (!exactly_once && s == NodeStatus::Running && context_->wake_up) {
-    if (++reticks > kMaxWakeUpTicks) throw livelock();
+    if (++reticks > kMaxWakeUpTicks) throw reTickLimitReached();
     context_->wake_up = false;
     s = root->executeTick();
   }
@@ -86,7 +86,7 @@ NodeStatus Tree::tickRoot(bool exactly_once) {
   return s;
 }
 
-Error Tree::livelock() {
+Error Tree::reTickLimitReached() {
   // Name the innermost running nodes (the ones asking to be woken up), then stop everything.
   std::string running;
   std::size_t shown = 0;
@@ -97,8 +97,8 @@ Error Tree::livelock() {
     if (shown++ < 4) running += fmt::format("{}{} ({})", running.empty() ? "" : ", ", n->fullPath(), n->registrationId());
   }
   haltTree();
-  return Error(fmt::format("tickOnce: the tree asked to be ticked again at once more than {} times without completing, a livelock (asynchronous children "
-                           "of a reactive node halting each other?); running: {}; the tree was halted",
+  return Error(fmt::format("tickOnce: the re-tick limit Tree::kMaxWakeUpTicks ({}) was reached within one tickOnce (the tree asked to be ticked "
+                           "again at once that many times without completing); still running: {}; the tree was halted",
                            kMaxWakeUpTicks, running.empty() ? "none" : running));
 }
 
@@ -156,6 +156,9 @@ struct BehaviorTreeFactory::Impl {
   std::map<std::string, PortsList, std::less<>> subtree_models;
   std::string main_tree;
   bool have_main = false;
+  /// Names BehaviorTree_<n> for trees without an ID: one counter for every document loaded (as
+  /// BT.CPP's parser), so an unnamed tree never replaces an earlier document's; reset on clear.
+  int unnamed_trees = 0;
   /// The tree the last top-level document asks for: its main_tree_to_execute, or its only tree
   /// ("" when it has several and names none), as BT.CPP's createTreeFromText resolves it.
   std::string last_main;
@@ -548,11 +551,11 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
       subtree_models[id] = std::move(ports);
     }
   }
-  int unnamed = 0, here = 0;
+  int here = 0;
   std::string only_tree;
   for (auto* t = root->FirstChildElement("BehaviorTree"); t; t = t->NextSiblingElement("BehaviorTree")) {
     const char* id = t->Attribute("ID");
-    const std::string name = id && *id ? std::string(id) : "BehaviorTree_" + std::to_string(unnamed++);
+    const std::string name = id && *id ? std::string(id) : "BehaviorTree_" + std::to_string(unnamed_trees++);
     trees[name] = TreeSource{t, d.get()};
     if (++here == 1) only_tree = name;
   }
@@ -563,10 +566,7 @@ void BehaviorTreeFactory::Impl::load(std::unique_ptr<LoadedDocument> d, std::vec
   if (first && !have_main) {
     have_main = true;
     if (const char* main = root->Attribute("main_tree_to_execute")) main_tree = main;
-    else {
-      const auto* only = root->FirstChildElement("BehaviorTree");
-      if (only && !only->NextSiblingElement("BehaviorTree")) main_tree = only->Attribute("ID") ? only->Attribute("ID") : "BehaviorTree_0";
-    }
+    else if (here == 1) main_tree = only_tree;
   }
   documents.push_back(std::move(d));
   if (first) {
@@ -726,6 +726,7 @@ void BehaviorTreeFactory::clearRegisteredBehaviorTrees() {
   impl_->main_tree.clear();
   impl_->last_main.clear();
   impl_->have_main = false;
+  impl_->unnamed_trees = 0;
 }
 
 const std::vector<std::string>& BehaviorTreeFactory::warnings() const { return impl_->warnings; }

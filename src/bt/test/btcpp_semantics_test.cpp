@@ -2,7 +2,9 @@
 // from BT.CPP's documented semantics (gtest_reactive, gtest_subtree, gtest_factory,
 // gtest_port_type_rules, gtest_name_validation): async children of a ReactiveSequence and
 // ticks that never return, SubTree literals beside _autoremap, createTreeFromText seeing the
-// trees registered before, the blackboard's type lock, and the names BT.CPP refuses.
+// trees registered before, the blackboard's type lock, and the names BT.CPP refuses; then the
+// review's follow-ups: unnamed trees across documents, the re-tick limit's message and a
+// 200,000-cycle Repeat, a number into a string entry, an async child under a wrapper.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -74,7 +76,7 @@ TEST(BtCppSemantics, ALivelockedTreeFailsItsTickInsteadOfSpinning) {
       <AsyncFallback name="second"><Cond id="b1"/><Cond id="b2"/></AsyncFallback>
     </ReactiveFallback>)"));
   const std::string e = errorOf([&] { t.tickOnce(); });
-  EXPECT_TRUE(contains(e, "livelock")) << e;
+  EXPECT_TRUE(contains(e, "re-tick limit Tree::kMaxWakeUpTicks")) << e;
   EXPECT_TRUE(contains(e, "AsyncFallback")) << e;  // names the nodes that were running
   EXPECT_EQ(t.rootNode()->status(), NodeStatus::Idle);  // and halted the tree
   for (const auto& n : t.nodes()) EXPECT_EQ(n->status(), NodeStatus::Idle) << n->fullPath();
@@ -89,9 +91,54 @@ TEST(BtCppSemantics, LongLegitimateWakeUpChainsStillCompleteInOneTick) {
   EXPECT_EQ(repeat.tickOnce(), NodeStatus::Success);  // 4999 re-ticks, well inside the bound
   // A Repeat forever of a synchronous child: BT.CPP's tickOnce() never returns; ours reports it.
   Tree forever = f.createTreeFromText(wrap(R"(<Repeat num_cycles="-1"><AlwaysSuccess/></Repeat>)"));
-  EXPECT_TRUE(contains(errorOf([&] { forever.tickOnce(); }), "livelock"));
+  EXPECT_TRUE(contains(errorOf([&] { forever.tickOnce(); }), "re-tick limit"));
   // tickExactlyOnce never re-ticks.
   EXPECT_EQ(forever.tickExactlyOnce(), NodeStatus::Running);
+}
+
+TEST(BtCppSemantics, ARepeatOf200000SynchronousCyclesCompletesInOneTickOnce) {
+  // BT.CPP's tickOnce() re-ticks on every wake-up with no bound, so this finishes in one call
+  // (199,999 re-ticks). Ours does too: the bound is far above it.
+  static_assert(Tree::kMaxWakeUpTicks >= 200000);
+  BehaviorTreeFactory f;
+  Tree t = f.createTreeFromText(wrap(R"(<Sequence><Script code="n := 0"/><Repeat num_cycles="200000"><Script code="n += 1"/></Repeat></Sequence>)"));
+  EXPECT_EQ(t.tickOnce(), NodeStatus::Success);
+  EXPECT_EQ(t.rootBlackboard()->get<int>("n"), 200000);
+}
+
+TEST(BtCppSemantics, TheReTickLimitMessageNamesTheLimitAndTheRunningNodesNotACause) {
+  // Endless loops of synchronous children, where nothing is reactive: the message names the
+  // limit and what was running, and guesses at no cause.
+  BehaviorTreeFactory f;
+  for (const char* body : {R"(<Repeat name="forever" num_cycles="-1"><AlwaysSuccess/></Repeat>)",
+                           R"(<RetryUntilSuccessful name="forever" num_attempts="-1"><AlwaysFailure/></RetryUntilSuccessful>)"}) {
+    Tree t = f.createTreeFromText(wrap(body));
+    const std::string e = errorOf([&] { t.tickOnce(); });
+    EXPECT_TRUE(contains(e, "tickOnce: the re-tick limit Tree::kMaxWakeUpTicks (" + std::to_string(Tree::kMaxWakeUpTicks) + ") was reached within one tickOnce")) << e;
+    EXPECT_TRUE(contains(e, "still running: forever (")) << e;
+    EXPECT_TRUE(contains(e, "the tree was halted")) << e;
+    EXPECT_FALSE(contains(e, "reactive") || contains(e, "livelock") || contains(e, "async")) << e;
+    for (const auto& n : t.nodes()) EXPECT_EQ(n->status(), NodeStatus::Idle) << n->fullPath();
+  }
+}
+
+TEST(BtCppSemantics, TwoAsyncSequencesOneUnderAWrapperPassCreationAndHitTheReTickLimit) {
+  // BT.CPP's creation check looks at the ReactiveSequence's direct children only, and so does
+  // ours: an AsyncSequence under an Inverter is not counted. At run time the two restart each
+  // other (the first yields, fails through the Inverter to SUCCESS, the second yields and the
+  // ReactiveSequence halts the first), which BT.CPP spins on and the bound stops.
+  BehaviorTreeFactory f;
+  auto s = registerTestLeaves(f);
+  (*s)["fails"].result = NodeStatus::Failure;
+  Tree t = f.createTreeFromText(wrap(R"(<ReactiveSequence>
+      <Inverter><AsyncSequence name="wrapped"><Cond id="a"/><Cond id="fails"/></AsyncSequence></Inverter>
+      <AsyncSequence name="direct"><Cond id="b"/><Cond id="c"/></AsyncSequence>
+    </ReactiveSequence>)"));
+  const std::string e = errorOf([&] { t.tickOnce(); });
+  EXPECT_TRUE(contains(e, "re-tick limit Tree::kMaxWakeUpTicks")) << e;
+  EXPECT_TRUE(contains(e, "AsyncSequence")) << e;
+  EXPECT_EQ((*s)["c"].ticks, 0);  // the second never got past its first child
+  for (const auto& n : t.nodes()) EXPECT_EQ(n->status(), NodeStatus::Idle) << n->fullPath();
 }
 
 // ---- 2. SubTree literals beside _autoremap ----------------------------------------------------
@@ -183,6 +230,32 @@ TEST(BtCppSemantics, CreateTreeFromTextUsesTreesRegisteredEarlier) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(BtCppSemantics, UnnamedTreesOfSeveralDocumentsShareOneCounter) {
+  // BT.CPP's parser numbers trees without an ID BehaviorTree_0, _1, ... across every document
+  // it loads (until clearRegisteredBehaviorTrees), so a later unnamed tree never replaces one.
+  BehaviorTreeFactory f;
+  f.registerBehaviorTreeFromText(R"(<root BTCPP_format="4"><BehaviorTree><Script code="a := 1"/></BehaviorTree></root>)");
+  EXPECT_EQ(f.registeredBehaviorTrees(), std::vector<std::string>{"BehaviorTree_0"});
+  EXPECT_EQ(f.mainTreeId(), "BehaviorTree_0");
+  Tree b = f.createTreeFromText(R"(<root BTCPP_format="4"><BehaviorTree><Script code="b := 1"/></BehaviorTree></root>)");
+  EXPECT_EQ(b.subtrees().front().tree_id, "BehaviorTree_1");  // the new document's tree is created
+  ASSERT_EQ(b.tickOnce(), NodeStatus::Success);
+  EXPECT_TRUE(b.rootBlackboard()->getEntry("b"));
+  EXPECT_EQ(f.registeredBehaviorTrees(), (std::vector<std::string>{"BehaviorTree_0", "BehaviorTree_1"}));
+  // The first one is still there, by its name and as the main tree (its document was kept).
+  for (const std::string& id : {std::string("BehaviorTree_0"), std::string()}) {
+    Tree a = f.createTree(id);
+    ASSERT_EQ(a.tickOnce(), NodeStatus::Success);
+    EXPECT_TRUE(a.rootBlackboard()->getEntry("a")) << id;
+    EXPECT_FALSE(a.rootBlackboard()->getEntry("b")) << id;
+  }
+  // Clearing the registered trees restarts the numbering, as BT.CPP's clearInternalState.
+  f.clearRegisteredBehaviorTrees();
+  f.registerBehaviorTreeFromText(R"(<root BTCPP_format="4"><BehaviorTree><AlwaysFailure/></BehaviorTree></root>)");
+  EXPECT_EQ(f.registeredBehaviorTrees(), std::vector<std::string>{"BehaviorTree_0"});
+  EXPECT_EQ(f.createTree("BehaviorTree_0").tickOnce(), NodeStatus::Failure);
+}
+
 // ---- 4. the type lock ---------------------------------------------------------------------------
 
 class AnyPorts : public SyncActionNode {
@@ -237,6 +310,47 @@ TEST(BtCppSemantics, ATypedSetOutputLocksAnUntypedEntryForScriptsToo) {
   const std::string e = errorOf([&] { t.tickOnce(); });
   EXPECT_TRUE(contains(e, "[k]") && contains(e, "int")) << e;
   EXPECT_EQ(t.rootBlackboard()->get<int>("k"), 42);
+}
+
+class StringPorts : public SyncActionNode {
+ public:
+  using SyncActionNode::SyncActionNode;
+  static PortsList providedPorts() { return {InputPort<std::string>("text"), OutputPort<std::string>("out")}; }
+
+ protected:
+  NodeStatus tick() override {
+    if (auto r = setOutput("out", 42); !r) throw Error(r.error());  // an int into a string port
+    return NodeStatus::Success;
+  }
+};
+
+TEST(BtCppSemantics, ANumberWrittenIntoAStringEntryIsKeptAsItsText) {
+  // A deliberate difference (docs/bt.md, "Type lock"): BT.CPP's set<int> on an entry declared
+  // std::string throws "once declared, the type of a port shall not change"; here the number is
+  // stored as its text and the entry stays a std::string, since every port may read and write
+  // string entries.
+  BehaviorTreeFactory f;
+  f.registerNodeType<StringPorts>("StringPorts");
+  auto bb = Blackboard::create();
+  Tree t = f.createTreeFromText(wrap(R"(<StringPorts text="{s}" out="{o}"/>)"), bb);
+  ASSERT_TRUE(bb->getEntry("s"));
+  EXPECT_EQ(bb->getEntry("s")->type->name, "std::string");
+  EXPECT_TRUE(bb->getEntry("s")->type->strongly_typed);
+  EXPECT_NO_THROW(bb->set("s", 42));
+  EXPECT_EQ(bb->getEntry("s")->value, Value(std::string("42")));
+  EXPECT_EQ(bb->getEntry("s")->type->name, "std::string");
+  EXPECT_EQ(bb->get<std::string>("s"), "42");
+  bb->set("s", 2.5);
+  EXPECT_EQ(bb->get<std::string>("s"), "2.5");
+  // A node's typed setOutput does the same.
+  ASSERT_EQ(t.tickOnce(), NodeStatus::Success);
+  EXPECT_EQ(bb->getEntry("o")->value, Value(std::string("42")));
+  // An entry locked to std::string by a set<std::string> takes numbers the same way.
+  bb->set("t", std::string("x"));
+  bb->set("t", std::string("y"));  // the first typed set on the untyped entry locks it
+  EXPECT_EQ(bb->getEntry("t")->type->name, "std::string");
+  EXPECT_NO_THROW(bb->set("t", 7));
+  EXPECT_EQ(bb->get<std::string>("t"), "7");
 }
 
 // ---- 5. names BT.CPP refuses --------------------------------------------------------------------

@@ -32,11 +32,13 @@ class Tree {
   Blackboard::Ptr rootBlackboard() const { return subtrees_.empty() ? nullptr : subtrees_.front().blackboard; }
   TreeNode* nodeByUid(std::uint16_t uid) const { return uid >= 1 && uid <= nodes_.size() ? nodes_[uid - 1u].get() : nullptr; }
 
-  /// Re-ticks one tickOnce() may make on wake-ups. A legitimate chain makes one per child that
-  /// completed at once (a Repeat of 1000 synchronous cycles makes 1000); more than this is a
-  /// livelock (e.g. asynchronous children of a reactive node halting each other), which BT.CPP
-  /// spins on forever and this engine reports.
-  static constexpr std::size_t kMaxWakeUpTicks = 100000;
+  /// Re-ticks one tickOnce() may make on wake-ups (BT.CPP has no bound). A legitimate chain
+  /// makes one per child that completed at once (a Repeat of 200,000 synchronous cycles makes
+  /// 199,999, which completes); reaching it means the tree never completes in this tick (a
+  /// Repeat or Retry without end over synchronous children, asynchronous children restarting
+  /// each other), which BT.CPP spins on forever. A million re-ticks of a small tree take about
+  /// 0.05-0.1 s here, the time such a tree stalls before the error.
+  static constexpr std::size_t kMaxWakeUpTicks = 1000000;
 
   /// One tick of the root, then again at once while a node asked to be woken up and the root
   /// is RUNNING (BT.CPP's tickOnce). A completed root is reset to IDLE. After kMaxWakeUpTicks
@@ -64,7 +66,7 @@ class Tree {
  private:
   friend class TreeBuilder;
   NodeStatus tickRoot(bool exactly_once);
-  Error livelock();
+  Error reTickLimitReached();
   std::unique_ptr<TreeContext> context_;
   std::vector<std::unique_ptr<TreeNode>> nodes_;
   std::vector<Subtree> subtrees_;
