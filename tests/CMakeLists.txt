@@ -47,6 +47,35 @@ brigade_cli_test(map_info_arena EXIT 0 REQUIRES maps/mbzirc_challenge3.bt
 brigade_cli_test(map_info_not_a_map EXIT 1 REQUIRES eval/kitti00/KITTI_00_gt.txt
                  MATCH "KITTI_00_gt.txt: not an OctoMap binary tree"
                  ARGS map info --map ${K}/KITTI_00_gt.txt)
+# The real OS-1 scan in the real indoor map (data README: about x 2.6, y 1.4, z 1.1, yaw 0.19),
+# from a guess 1 m and 0.3 rad off and by a global search of the README's box (the tolerances
+# are asserted in localization_test; these check the program end to end).
+set(LOC_REAL --map ${D}/maps/amcl3d_indoor.bt --scan ${D}/scans/amcl3d_scan_posearray.bin --json)
+brigade_cli_test(localize_real_guess EXIT 0 REQUIRES scans/amcl3d_scan_posearray.bin
+                 MATCH "\"x\": 2\\.[5-6][0-9]*,\n *\"y\": 1\\.[3-4][0-9]*,\n *\"yaw\": 0\\.(1[5-9]|2[0-3])"
+                 ARGS localize ${LOC_REAL} --init 3.4,0.8,1.1,0.49)
+brigade_cli_test(localize_real_global EXIT 0 REQUIRES scans/amcl3d_scan_posearray.bin
+                 MATCH "\"x\": 2\\.[5-6][0-9]*,\n *\"y\": 1\\.[3-4][0-9]*,\n *\"yaw\": 0\\.(1[5-9]|2[0-3])"
+                 ARGS localize ${LOC_REAL} --global --box 0,0,0,3,3,3)
+brigade_cli_test(localize_needs_a_start EXIT 1 REQUIRES scans/amcl3d_scan_posearray.bin
+                 MATCH "brigade: error: localize: give --init x,y,z,yaw or --global"
+                 ARGS localize ${LOC_REAL})
+brigade_cli_test(localize_bad_init EXIT 1 REQUIRES scans/amcl3d_scan_posearray.bin
+                 MATCH "brigade: error: --init: expected x,y,z,yaw"
+                 ARGS localize ${LOC_REAL} --init 1,2,3)
+brigade_cli_test(localize_not_a_scan EXIT 1 REQUIRES maps/amcl3d_indoor.bt
+                 MATCH "brigade: error: --scan .*KITTI_00_gt.txt: expected a .pcd, .ply or PoseArray .bin scan"
+                 ARGS localize --map ${D}/maps/amcl3d_indoor.bt --scan ${K}/KITTI_00_gt.txt --init 0,0,0,0)
+# A short flight (the full figures: docs/localization.md): converged all along, never lost.
+brigade_cli_test(bench_localization_short EXIT 0 MATCH "\"lost_count\": 0,.*\"rmse_pos_m\": 0\\.[01][0-9]*,"
+                 ARGS bench localization --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
+                      --seconds 30 --json)
+brigade_cli_test(bench_localization_ugv_refused EXIT 1 MATCH "brigade: error: bench localization: 'siar' is a UGV"
+                 ARGS bench localization --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
+                      --robot siar --seconds 5)
+brigade_cli_test(map_truth_default EXIT 0 MATCH "\"compass_offset_rad\": -0\\.03,.*\"occupied_cells\": [0-9]+"
+                 ARGS map truth --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
+                      --out ${CMAKE_CURRENT_BINARY_DIR}/map_truth_default --json)
 
 set(S ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3)
 brigade_cli_test(sim_default_short EXIT 0 MATCH "\"collisions\": \\[\\]"
@@ -86,6 +115,19 @@ set_tests_properties(bench_planner_arena_table PROPERTIES LABELS bench)
 add_test(NAME bench_sim_default COMMAND brigade sim --scenario ${S}/default.yaml --seconds 120 --json)
 set_tests_properties(bench_sim_default PROPERTIES LABELS bench)
 
+# brigade fire detect: the blobs of one radiometric image (FLAME 3), and its errors.
+set(FLAME3_TIFF thermal/flame3/tiff/willamette_00001.tiff)
+brigade_cli_test(fire_detect_flame3 EXIT 0 REQUIRES ${FLAME3_TIFF} MATCH "\"area\": 4687,"
+                 ARGS fire detect --tiff ${D}/${FLAME3_TIFF} --threshold 100 --json)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/thermal_front_320.yaml "cameras:\n  - camera: front\n")
+brigade_cli_test(fire_detect_size_mismatch EXIT 1 REQUIRES ${FLAME3_TIFF}
+                 MATCH "image is 640 x 512 but camera 'front' is calibrated for 320 x 240"
+                 ARGS fire detect --tiff ${D}/${FLAME3_TIFF} --calibration ${CMAKE_CURRENT_BINARY_DIR}/thermal_front_320.yaml)
+brigade_cli_test(fire_detect_missing_calibration EXIT 1 REQUIRES ${FLAME3_TIFF} MATCH "no thermal calibration for camera 'nadir'"
+                 ARGS fire detect --tiff ${D}/${FLAME3_TIFF} --calibration ${CMAKE_CURRENT_BINARY_DIR}/thermal_front_320.yaml --camera nadir)
+brigade_cli_test(fire_detect_not_tiff EXIT 1 REQUIRES thermal/flame3/labels/willamette_00001.png MATCH "cannot open as TIFF"
+                 ARGS fire detect --tiff ${D}/thermal/flame3/labels/willamette_00001.png)
+
 brigade_test(local_planner_in_sim_test SOURCES local_planner_in_sim_test.cpp DEPS brigade::sim brigade::planning LABELS integration)
 if(TARGET local_planner_in_sim_test)
   target_compile_definitions(local_planner_in_sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -111,9 +153,18 @@ brigade_test(odometry_in_sim_test SOURCES odometry_in_sim_test.cpp DEPS brigade:
 if(TARGET odometry_in_sim_test)
   target_compile_definitions(odometry_in_sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+brigade_test(fire_perception_in_sim_test SOURCES fire_perception_in_sim_test.cpp DEPS brigade::sim brigade::perception LABELS integration)
+if(TARGET fire_perception_in_sim_test)
+  target_compile_definitions(fire_perception_in_sim_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 brigade_test(odometry_kinematic_test SOURCES odometry_kinematic_test.cpp DEPS brigade::sim brigade::odometry LABELS integration)
 if(TARGET odometry_kinematic_test)
   target_compile_definitions(odometry_kinematic_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
+brigade_test(map_build_test SOURCES map_build_test.cpp DEPS brigade::map brigade::io nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET map_build_test)
+  target_compile_definitions(map_build_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BRIGADE_PROGRAM="$<TARGET_FILE:brigade>")
+  add_dependencies(map_build_test brigade)
 endif()
 brigade_test(missions_test SOURCES missions_test.cpp DEPS brigade::tasks LABELS integration)
 if(TARGET missions_test)

@@ -62,6 +62,9 @@ TEST(OdometryInSim, LoamFollowsAUavFromItsOwnTopics) {
   EXPECT_GT((simulation.truth(0).pose.translation() - start.translation()).norm(), 20.0);  // it did fly
   RecordProperty("ms_per_scan_mean", std::to_string(node.statistics().total_ms / static_cast<double>(node.statistics().scans)));
   RecordProperty("worst_error_m", std::to_string(worst));
+  const auto& st = node.statistics();
+  RecordProperty("ms_extract_s2s_mapping", std::to_string(st.extract_ms / st.scans) + " " + std::to_string(st.scan_to_scan_ms / st.scans) +
+                                               " " + std::to_string(st.mapping_ms / st.scans));
 }
 
 }  // namespace

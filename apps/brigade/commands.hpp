@@ -18,6 +18,10 @@ void addBenchCommand(CLI::App& app, Action& action);
 void addPlanCommand(CLI::App& app, Action& action);
 void addBtCommand(CLI::App& app, Action& action);
 void addRegisterCommand(CLI::App& app, Action& action);
+/// `brigade map build`, under the `map` subcommand.
+void addMapBuildCommand(CLI::App* map, Action& action);
+void addLocalizeCommand(CLI::App& app, Action& action);
+void addFireCommand(CLI::App& app, Action& action);
 
 /// Prints `j` to stdout, indented, with a final newline.
 void printJson(const nlohmann::json& j);

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   brigade::app::addPlanCommand(app, action);
   brigade::app::addBtCommand(app, action);
   brigade::app::addRegisterCommand(app, action);
+  brigade::app::addLocalizeCommand(app, action);
+  brigade::app::addFireCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

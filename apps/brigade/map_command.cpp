@@ -8,6 +8,7 @@
 #include "brigade/io/files.hpp"
 #include "brigade/io/octomap_io.hpp"
 #include "brigade/map/distance_field.hpp"
+#include "brigade/sim/prior_map_export.hpp"
 #include "commands.hpp"
 
 namespace brigade::app {
@@ -77,6 +78,7 @@ void addMapCommand(CLI::App& app, Action& action) {
 
   // A horizontal slice as a Nav2 map_server map: a PGM (occupied 0, free 254, unknown 205, top
   // row = largest y) and the YAML beside it.
+  addMapBuildCommand(map, action);
   auto* slice = map->add_subcommand("slice", "Save a horizontal slice as a Nav2 map (PGM + YAML)");
   auto opts = std::make_shared<std::tuple<std::string, double, double, std::string>>("", 0.0, 0.4, "");
   slice->add_option("--map", std::get<0>(*opts), "OctoMap binary tree (.bt)")->required()->check(CLI::ExistingFile);
@@ -104,6 +106,48 @@ void addMapCommand(CLI::App& app, Action& action) {
       io::writeFileAtomically(pgm_path, pgm);
       io::writeFileAtomically(std::filesystem::path(pgm_path).replace_extension(".yaml"), yaml);
       std::cout << fmt::format("wrote {} ({} x {} cells) and its .yaml\n", out, g.size.x(), g.size.y());
+      return 0;
+    };
+  });
+
+  // The prior map a perfect mapping flight would make, from the simulator's truth (stand-in for
+  // `map build`, same layout): DIR/map.bt and DIR/calibration.yaml.
+  auto* truth = map->add_subcommand("truth", "Export a scenario's mapped surfaces as DIR/map.bt + DIR/calibration.yaml");
+  struct TruthOptions {
+    std::string scenario, out;
+    double resolution = 0.2;
+    std::optional<std::uint64_t> seed;
+    bool json = false;
+  };
+  auto t = std::make_shared<TruthOptions>();
+  truth->add_option("--scenario", t->scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  truth->add_option("--out", t->out, "output folder")->required();
+  truth->add_option("--resolution", t->resolution, "cell size [m]")->check(CLI::PositiveNumber)->capture_default_str();
+  truth->add_option("--seed", t->seed, "scenario seed override");
+  truth->add_flag("--json", t->json, "print the result as JSON");
+  truth->callback([t, &action] {
+    action = [t] {
+      Stopwatch watch;
+      // The mapping flight happens before the trial: no per-trial clutter.
+      const auto scenario = sim::loadScenario(t->scenario, t->seed, sim::ScenarioLoadOptions{.clutter = false});
+      const auto r = sim::exportPriorMapTruth(scenario, t->out, t->resolution);
+      const auto& c = r.calibration;
+      const nlohmann::json j = {{"map", (std::filesystem::path(t->out) / "map.bt").string()},
+                                {"calibration", (std::filesystem::path(t->out) / "calibration.yaml").string()},
+                                {"resolution_m", t->resolution},
+                                {"occupied_cells", r.occupied_cells},
+                                {"free_cells", r.free_cells},
+                                {"gps_to_map_xy", {c.gps_to_map_xy.x(), c.gps_to_map_xy.y()}},
+                                {"gps_sigma_m", c.gps_sigma_m},
+                                {"compass_offset_rad", c.compass_offset_rad},
+                                {"compass_sigma_rad", c.compass_sigma_rad},
+                                {"ms", watch.milliseconds()}};
+      if (t->json) {
+        printJson(j);
+      } else {
+        std::cout << fmt::format("wrote {}/map.bt ({} occupied, {} free cells at {} m) and calibration.yaml\n", t->out,
+                                 r.occupied_cells, r.free_cells, t->resolution);
+      }
       return 0;
     };
   });

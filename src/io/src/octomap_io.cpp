@@ -1,7 +1,11 @@
 #include "brigade/io/octomap_io.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -153,7 +157,20 @@ void writeOctomap(const std::filesystem::path& path, double resolution,
     tree.updateNode(octomap::point3d(c.x(), c.y(), c.z()), true);
   }
   std::ostringstream out;
-  if (!tree.writeBinary(out)) failFile(path, "liboctomap could not serialise the tree");
+  bool written = false;
+  {
+    // liboctomap writes " done." to the C stderr while it serialises; a command's stderr is ours.
+    std::fflush(stderr);
+    const int saved = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    written = tree.writeBinary(out);
+    std::fflush(stderr);
+    if (saved >= 0) ::dup2(saved, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+    if (saved >= 0) ::close(saved);
+  }
+  if (!written) failFile(path, "liboctomap could not serialise the tree");
   writeFileAtomically(path, out.str());
 }
 

@@ -156,7 +156,10 @@ OdometryEstimate LidarOdometry::process(const msgs::PointCloud& cloud, double st
   }
   registered_ = transformed(scan.points, map_from_lidar);
 
-  if (scans_ > 0 && dt > 0) {
+  // A scan that measured its motion updates the velocity; an unreliable one keeps the last
+  // measured velocity, so an unconstrained direction cannot feed its own drift back through the
+  // prediction.
+  if (scans_ > 0 && dt > 0 && est.reliable) {
     motion_ = previous.inverse() * map_from_lidar;
     motion_dt_ = dt;
   }

@@ -1,5 +1,7 @@
 #include "brigade/robot/odometry_node.hpp"
 
+#include <limits>
+
 namespace brigade::robot {
 
 OdometryNode::OdometryNode(comm::Bus& bus, std::string robot, const OnboardConfig& config, const Pose3& start_pose,
@@ -8,7 +10,8 @@ OdometryNode::OdometryNode(comm::Bus& bus, std::string robot, const OnboardConfi
       robot_(std::move(robot)),
       imu_mounting_(config.imu.pose()),
       odometry_(config.odometry, config.lidar.pose(), start_pose),
-      compute_(bus, config.odometry_compute, latency_stream) {
+      compute_(bus, config.odometry_compute, latency_stream),
+      use_gyro_(config.odometry_uses_gyro) {
   scan_sub_ = bus.subscribe<msgs::PointCloud>(robot_ + "/lidar/points", [this](const msgs::PointCloud& m) { onScan(m); });
   imu_sub_ = bus.subscribe<msgs::Imu>(robot_ + "/imu", [this](const msgs::Imu& m) {
     // The body's orientation and rates from the sensor's: R_world_body = R_world_imu * R_imu_body.
@@ -21,12 +24,15 @@ OdometryNode::OdometryNode(comm::Bus& bus, std::string robot, const OnboardConfi
 
 std::optional<Eigen::Matrix3d> OdometryNode::integrateGyro(double from, double to) const {
   if (imu_.empty() || imu_.front().t > from || to <= from) return std::nullopt;
+  // A sample's rate is the mean since the previous sample (an IMU reports what it integrated),
+  // so it covers (t_i-1, t_i]; past the last sample its rate is held.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  for (std::size_t i = 0; i < imu_.size(); ++i) {
-    const double a = std::max(from, imu_[i].t);
-    const double b = std::min(to, i + 1 < imu_.size() ? imu_[i + 1].t : to);
+  for (std::size_t i = 0; i <= imu_.size(); ++i) {
+    const double lo = i == 0 ? -std::numeric_limits<double>::infinity() : imu_[i - 1].t;
+    const double hi = i < imu_.size() ? imu_[i].t : std::numeric_limits<double>::infinity();
+    const double a = std::max(from, lo), b = std::min(to, hi);
     if (b <= a) continue;
-    const Eigen::Vector3d w = imu_[i].rate * (b - a);
+    const Eigen::Vector3d w = imu_[std::min(i, imu_.size() - 1)].rate * (b - a);
     if (w.norm() > 0) R = R * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
   }
   return R;
@@ -44,10 +50,10 @@ void OdometryNode::onScan(const msgs::PointCloud& scan) {
   const double stamp_s = scan.header.stamp.seconds();
   odometry::ImuInput imu;
   imu.orientation = orientationAt(stamp_s);
-  if (last_scan_stamp_ >= 0) imu.since_last_scan = integrateGyro(last_scan_stamp_, stamp_s);
+  if (use_gyro_ && last_scan_stamp_ >= 0) imu.since_last_scan = integrateGyro(last_scan_stamp_, stamp_s);
   double sweep = 0;
   for (float t : scan.time) sweep = std::max(sweep, static_cast<double>(t));
-  if (sweep > 0) {
+  if (use_gyro_ && sweep > 0) {
     imu.sweep_s = sweep;
     imu.over_sweep = integrateGyro(stamp_s, stamp_s + sweep);
   }
@@ -56,6 +62,9 @@ void OdometryNode::onScan(const msgs::PointCloud& scan) {
   ++stats_.scans;
   stats_.unreliable += !est.reliable;
   stats_.total_ms += est.total_ms;
+  stats_.extract_ms += est.extract_ms;
+  stats_.scan_to_scan_ms += est.scan_to_scan_ms;
+  stats_.mapping_ms += est.mapping_ms;
   stats_.ms_per_scan.push_back(est.total_ms);
   stats_.last = est;
 

@@ -25,6 +25,7 @@ void OnboardConfig::visit(ParamVisitor& v) {
   v.group("imu", imu, "the IMU's mounting");
   v.choice("odometry_source", odometry_source, "who publishes <robot>/odom", {"loam", "simulated"});
   v.group("odometry", odometry, "LIDAR odometry and mapping (LOAM)");
+  v.value("odometry_uses_gyro", odometry_uses_gyro, "LOAM predicts and deskews rotations with the IMU's rates");
   v.group("odometry_compute", odometry_compute, "onboard time of one LOAM scan");
 }
 

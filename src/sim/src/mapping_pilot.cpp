@@ -31,7 +31,7 @@ void MappingFlightParams::visit(ParamVisitor& v) {
   v.value("centre", centre, "the building's centre (x, y; z ignored) [m]");
   v.value("speed_m_s", speed_m_s, "speed along the loops [m/s]", {.min = 0.1, .max = 10.0});
   v.value("climb_m_s", climb_m_s, "climb rate between loops [m/s]", {.min = 0.1, .max = 5.0});
-  v.value("overfly_height_m", overfly_height_m, "height of the last pass over the roof [m]", {.min = 1.0, .max = 80.0});
+  v.value("overfly_height_m", overfly_height_m, "height of a last pass over the roof (0: none) [m]", {.min = 0.0, .max = 80.0});
   v.value("takeoff_delay_s", takeoff_delay_s, "wait before take-off [s]", {.min = 0.0});
   v.value("drive_ugv", drive_ugv, "drive the UGV through the ground floor too");
   v.check(!heights_m.empty(), "heights_m", "needs at least one height");
@@ -152,7 +152,7 @@ void MappingPilots::flyUav(Pilot& p, const Simulation::Truth& truth, double t) {
         if (p.swept >= 2 * kPi) {
           ++p.level;
           if (p.level >= params_.heights_m.size()) {
-            p.phase = Phase::Cross;
+            p.phase = params_.overfly_height_m > 0 ? Phase::Cross : Phase::Done;
             p.cross_to = centre - rel;  // the opposite side, over the roof
           } else {
             p.phase = Phase::Climb;

@@ -23,6 +23,7 @@ struct FireDetection {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
   double peak_celsius = 0;
   std::uint32_t observations = 0;
+  double confidence = 0;  ///< in [0, 1]: how sure the reporting robot is that this is a fire
 };
 
 enum class RobotKind : std::uint8_t { M600, M210, Siar };

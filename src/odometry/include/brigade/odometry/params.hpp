@@ -53,8 +53,8 @@ struct MappingParams {
   int solver_iterations = 4;
   double huber_m = 0.1;
   double map_radius_m = 80.0;       ///< map points beyond this from the robot are dropped (bounded memory)
-  int max_corner_queries = 1200;    ///< edge queries per scan (evenly subsampled beyond)
-  int max_surf_queries = 2400;      ///< plane queries per scan
+  int max_corner_queries = 800;     ///< edge queries per scan (evenly subsampled beyond)
+  int max_surf_queries = 1500;      ///< plane queries per scan
   double rebuild_fraction = 0.15;   ///< rebuild the map's main KD-tree when recent points exceed this share
   void visit(ParamVisitor& v);
 };

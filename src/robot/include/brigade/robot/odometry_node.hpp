@@ -20,6 +20,7 @@ struct OdometryNodeStatistics {
   std::uint64_t scans = 0;
   std::uint64_t unreliable = 0;
   double total_ms = 0;   ///< wall time spent in the algorithm (measured, not simulated)
+  double extract_ms = 0, scan_to_scan_ms = 0, mapping_ms = 0;  ///< the stages' shares of it
   std::vector<double> ms_per_scan;
   odometry::OdometryEstimate last;  ///< the latest estimate with its diagnostics
 };
@@ -49,6 +50,7 @@ class OdometryNode {
   };
   std::deque<ImuSample> imu_;          ///< the last two seconds
   double last_scan_stamp_ = -1;
+  bool use_gyro_ = true;
   OdometryNodeStatistics stats_;
   comm::Subscription scan_sub_, imu_sub_;
 };

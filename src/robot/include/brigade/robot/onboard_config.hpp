@@ -30,6 +30,7 @@ struct OnboardConfig {
   Mounting imu;
   std::string odometry_source = "loam";  ///< loam (the LOAM node) or simulated (the simulator's stand-in)
   odometry::OdometryParams odometry;
+  bool odometry_uses_gyro = true;  ///< predict and deskew rotations with the IMU's rates
   /// What one LOAM scan costs on the robot's computer (charged in simulated time).
   comm::ComputeLatency odometry_compute{.mean_ms = 25.0, .jitter_ms = 5.0, .min_ms = 10.0};
   void visit(ParamVisitor& v);

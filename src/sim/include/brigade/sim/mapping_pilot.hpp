@@ -23,7 +23,9 @@ struct MappingFlightParams {
   Eigen::Vector3d centre{0.1, 5.6, 0.0};    ///< the building's centre (x, y) [m]
   double speed_m_s = 2.5;
   double climb_m_s = 1.0;
-  double overfly_height_m = 21.0;           ///< the last pass crosses the roof at this height
+  /// A last pass straight over the roof at this height (0: none). Off by default: 3 m over the
+  /// stair house the OS1-16's 16.6 deg downward field sees nothing below it but the far field.
+  double overfly_height_m = 0.0;
   double takeoff_delay_s = 2.0;
   bool drive_ugv = true;
   void visit(ParamVisitor& v);

@@ -1,0 +1,58 @@
+#pragma once
+// Evaluation of a mapping run against ground truth (the simulator's side: the robots never see
+// any of this): odometry drift in KITTI's manner, map accuracy and coverage against the true
+// surfaces, and the robust calibrations of the GPS frame and the compass from a flight.
+
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "brigade/core/angles.hpp"
+#include "brigade/sim/world.hpp"
+
+namespace brigade::app {
+
+/// Poses by time, interpolated (slerp, linear) between samples.
+struct TimedPoses {
+  std::vector<double> t;
+  std::vector<Pose3> poses;
+  void add(double time, const Pose3& p) {
+    t.push_back(time);
+    poses.push_back(p);
+  }
+  bool covers(double time) const { return !t.empty() && time >= t.front() && time <= t.back(); }
+  Pose3 at(double time) const;
+  std::size_t size() const { return t.size(); }
+};
+
+/// KITTI's odometry metric, scaled to the arena: the mean translation error over every sub-path
+/// of `lengths` metres (measured on the truth, starting every `step`-th pose), in percent of
+/// their length. Returns 0 when no sub-path fits.
+double driftPercent(const std::vector<Pose3>& truth, const std::vector<Pose3>& estimate,
+                    const std::vector<double>& lengths = {10, 20, 30, 40, 50}, std::size_t step = 10);
+
+/// Distance from a point to the nearest surface of the world's solids (exact for boxes).
+double distanceToSurfaces(const sim::World& world, const Eigen::Vector3d& p);
+
+/// Points sampled every `spacing` metres on the vertical faces of solids that face indoor
+/// ground-floor space: a point just off the face is in the open, has a solid above it within
+/// 20 m (a slab or roof) and no solid below it down to the ground.
+std::vector<Eigen::Vector3d> groundFloorInnerWallSamples(const sim::World& world, double spacing = 0.2);
+
+/// Share of `samples` with a map point within `radius`.
+double coveredShare(const std::vector<Eigen::Vector3d>& samples, const std::vector<Eigen::Vector3f>& map_points,
+                    double radius = 0.2);
+
+struct PlanarFit {
+  Eigen::Vector2d translation = Eigen::Vector2d::Zero();
+  double yaw = 0;
+  double rms_m = 0;      ///< over the inliers
+  std::size_t inliers = 0, outliers = 0;
+};
+/// The 2D rigid transform taking `from` onto `to`, robust to faults: iteratively refitted on the
+/// pairs within max(3 x 1.4826 MAD, floor_m) of the last fit.
+PlanarFit robustPlanarFit(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to,
+                          double floor_m = 0.5);
+
+}  // namespace brigade::app

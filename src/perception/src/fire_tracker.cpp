@@ -1,0 +1,217 @@
+#include "brigade/perception/fire_tracker.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <tuple>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace brigade::perception {
+
+Eigen::Vector3d FireTrack::position() const { return information.ldlt().solve(information_vector); }
+Eigen::Matrix3d FireTrack::covariance() const {
+  // Every measurement of a fire shares the robot's pose error, which averaging does not remove:
+  // no axis is reported (or gated) tighter than min_std_m.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(information.inverse());
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(min_std_m * min_std_m);
+  return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+}
+double FireTrack::residualChi2() const {
+  // sum z^T R^-1 z - x^T Y x, with x^T Y x = y^T x; clamped at 0 against rounding.
+  return std::max(0.0, weighted_sq_sum - information_vector.dot(position()));
+}
+
+double FireTrack::velocityChi2() const {
+  const Eigen::Matrix<double, 6, 6> cov = motion_information.inverse();
+  const Eigen::Vector3d v = (cov * motion_vector).tail<3>();
+  return v.dot(cov.bottomRightCorner<3, 3>().ldlt().solve(v));
+}
+
+namespace {
+
+// Adds a measurement at `tau` seconds after the track began to its constant-velocity fit.
+void addMotion(FireTrack& t, const FireMeasurement& m, const Eigen::Matrix3d& Rinv, double tau) {
+  Eigen::Matrix<double, 3, 6> H;
+  H << Eigen::Matrix3d::Identity(), tau * Eigen::Matrix3d::Identity();
+  t.motion_information += H.transpose() * Rinv * H;
+  t.motion_vector += H.transpose() * (Rinv * m.position);
+}
+
+}  // namespace
+
+double FireTracker::chi2Quantile99(double dof) {
+  if (dof <= 0) return 0;
+  const double z = 2.326348, a = 2.0 / (9.0 * dof);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return dof * c * c * c;
+}
+
+FireTracker::FireTracker(FireTrackerParams params, const map::VoxelGrid* prior_map)
+    : params_(params), map_(prior_map) {}
+
+void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time stamp,
+                         const std::function<bool(const Eigen::Vector3d&)>& in_view) {
+  // Every (track, measurement) pair inside the gate, nearest first; then greedy assignment, one
+  // measurement per track and one track per measurement. Ties break on the indices, so the
+  // result does not depend on anything but the inputs.
+  struct Pair {
+    double d2;
+    std::size_t track, meas;
+  };
+  std::vector<Pair> pairs;
+  std::vector<bool> usable(measurements.size());
+  for (std::size_t j = 0; j < measurements.size(); ++j) {
+    const bool too_small = measurements[j].source != RangeSource::None && measurements[j].area_m2 < params_.min_area_m2;
+    usable[j] = !too_small && measurements[j].peak_celsius >= params_.min_temperature_celsius &&
+                measurements[j].position.allFinite() && measurements[j].covariance.allFinite();
+  }
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Eigen::Vector3d x = tracks_[i].position();
+    const Eigen::Matrix3d P = tracks_[i].covariance();
+    for (std::size_t j = 0; j < measurements.size(); ++j) {
+      if (!usable[j]) continue;
+      const Eigen::Vector3d e = measurements[j].position - x;
+      const double d2 = e.dot((P + measurements[j].covariance).ldlt().solve(e));
+      // The distance cap only means something for a measurement with a range: one without lies
+      // at an arbitrary point of its ray, and only the Mahalanobis gate can judge it.
+      const bool ranged = measurements[j].source != RangeSource::None;
+      if (d2 <= params_.gate_chi2 && (!ranged || e.norm() <= params_.max_gate_m)) pairs.push_back({d2, i, j});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return std::tie(a.d2, a.track, a.meas) < std::tie(b.d2, b.track, b.meas);
+  });
+  std::vector<int> track_meas(tracks_.size(), -1);
+  std::vector<bool> taken(measurements.size(), false);
+  for (const auto& p : pairs) {
+    if (track_meas[p.track] >= 0 || taken[p.meas]) continue;
+    track_meas[p.track] = static_cast<int>(p.meas);
+    taken[p.meas] = true;
+    auto& tr = tracks_[p.track];
+    const auto& m = measurements[p.meas];
+    const Eigen::Matrix3d Rinv = m.covariance.inverse();
+    tr.information += Rinv;
+    tr.information_vector += Rinv * m.position;
+    tr.weighted_sq_sum += m.position.dot(Rinv * m.position);
+    addMotion(tr, m, Rinv, (stamp - tr.first_seen).count() * 1e-9);
+  }
+  // Age every track that was in view: shift its recent-frames history, count misses.
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    auto& tr = tracks_[i];
+    const bool hit = track_meas[i] >= 0;
+    if (!hit && in_view && !in_view(tr.position())) continue;
+    tr.recent = (tr.recent << 1) | (hit ? 1u : 0u);
+    if (hit) {
+      const auto& m = measurements[static_cast<std::size_t>(track_meas[i])];
+      ++tr.observations;
+      tr.misses = 0;
+      tr.peak_celsius = std::max(tr.peak_celsius, m.peak_celsius);
+      tr.last_camera_position = m.camera_position;
+      tr.baseline_m = std::max(tr.baseline_m, (m.camera_position - tr.first_camera_position).norm());
+      tr.last_seen = stamp;
+    } else {
+      ++tr.misses;
+    }
+    const std::uint32_t window_mask =
+        params_.confirm_window >= 32 ? ~0u : ((1u << params_.confirm_window) - 1u);
+    if (!tr.confirmed && std::popcount(tr.recent & window_mask) >= params_.confirm_frames &&
+        tr.baseline_m >= params_.min_baseline_m &&
+        (tr.last_seen - tr.first_seen).count() * 1e-9 >= params_.min_track_seconds - 1e-9 &&
+        tr.residualChi2() <= chi2Quantile99(3.0 * (tr.observations - 1)) &&
+        tr.velocityChi2() <= chi2Quantile99(3.0)) {
+      tr.confirmed = true;
+    }
+  }
+  // Tentative tracks that stopped being seen go; confirmed fires stay (they do not move).
+  std::erase_if(tracks_, [&](const FireTrack& t) { return !t.confirmed && t.misses >= params_.drop_after_misses; });
+  for (std::size_t j = 0; j < measurements.size(); ++j) {
+    if (!usable[j] || taken[j]) continue;
+    const auto& m = measurements[j];
+    FireTrack tr;
+    tr.id = next_id_++;
+    tr.information = m.covariance.inverse();
+    tr.information_vector = tr.information * m.position;
+    tr.weighted_sq_sum = m.position.dot(tr.information_vector);
+    tr.first_camera_position = m.camera_position;
+    tr.min_std_m = params_.min_position_std_m;
+    // The prior: v within about 1000 m/s, so one instant's measurements are well posed.
+    tr.motion_information.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * 1e-6;
+    addMotion(tr, m, tr.information, 0.0);
+    tr.observations = 1;
+    tr.recent = 1;
+    tr.peak_celsius = m.peak_celsius;
+    tr.last_camera_position = m.camera_position;
+    tr.first_seen = tr.last_seen = stamp;
+    tr.confirmed = params_.confirm_frames <= 1 && params_.min_baseline_m <= 0 && params_.min_track_seconds <= 0;
+    tracks_.push_back(tr);
+  }
+}
+
+msgs::FireKind FireTracker::kindAt(const Eigen::Vector3d& p, const Eigen::Vector3d& seen_from) const {
+  const double height = p.z() - params_.ground_z;
+  if (!map_ || map_->geometry().cellCount() == 0) {
+    return height < params_.ground_fire_max_height_m ? msgs::FireKind::Outdoor : msgs::FireKind::Unknown;
+  }
+  // Step off the surface towards where it was seen from: that space is free (the camera saw
+  // through it), so rays from there are not stuck in the fire's own wall.
+  const double res = map_->geometry().resolution;
+  Eigen::Vector3d towards = seen_from - p;
+  const double dist = towards.norm();
+  const Eigen::Vector3d q = dist > 1e-6 ? Eigen::Vector3d(p + towards * (std::min(dist, 2.0 * res) / dist)) : p;
+  // Indoors: a ceiling above and walls on most sides.
+  if (castRay(*map_, q, Eigen::Vector3d::UnitZ(), params_.roof_search_m)) {
+    int walls = 0;
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * std::numbers::pi / 4;
+      if (castRay(*map_, q, Eigen::Vector3d(std::cos(a), std::sin(a), 0), params_.roof_search_m)) ++walls;
+    }
+    if (walls >= 6) return msgs::FireKind::Indoor;
+  }
+  if (height < params_.ground_fire_max_height_m) return msgs::FireKind::Outdoor;
+  // A facade: an occupied voxel close by (searched in a cube around the fire).
+  const auto& g = map_->geometry();
+  const int r = static_cast<int>(std::ceil(params_.facade_max_distance_m / res));
+  const Eigen::Vector3i c = g.cellOf(p);
+  for (int dz = -r; dz <= r; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+        if (!g.contains(n) || !map_->occupied(n)) continue;
+        if ((g.centerOf(n) - p).norm() <= params_.facade_max_distance_m) return msgs::FireKind::Facade;
+      }
+  return msgs::FireKind::Unknown;
+}
+
+double FireTracker::confidence(const FireTrack& t) {
+  // Saturates after a handful of observations; a track known only to within metres (a single
+  // viewpoint without range) scores low whatever its count.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(t.covariance());
+  const double sigma = std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+  const double count = 1.0 - std::exp(-static_cast<double>(t.observations) / 4.0);
+  return count / (1.0 + sigma / 0.5);
+}
+
+std::vector<msgs::FireDetection> FireTracker::detections(const std::string& robot) const {
+  std::vector<msgs::FireDetection> out;
+  for (const auto& t : tracks_) {
+    if (!t.confirmed) continue;
+    msgs::FireDetection d;
+    d.header.stamp = t.last_seen;
+    d.header.frame_id = "map";
+    d.robot = robot;
+    d.fire_id = t.id;
+    d.position = t.position();
+    d.covariance = t.covariance();
+    d.kind = kindAt(d.position, t.last_camera_position);
+    d.peak_celsius = t.peak_celsius;
+    d.observations = t.observations;
+    d.confidence = confidence(t);
+    out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace brigade::perception
