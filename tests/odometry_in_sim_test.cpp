@@ -3,7 +3,6 @@
 // pose from <robot>/lidar/points and <robot>/imu alone. The test compares with the truth at
 // each estimate's own stamp (the estimate arrives one sweep plus the compute latency later).
 #include <filesystem>
-#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -18,12 +17,7 @@ namespace {
 TEST(OdometryInSim, LoamFollowsAUavFromItsOwnTopics) {
   testing::TempDir dir;
   const auto src = std::filesystem::path(BRIGADE_SOURCE_DIR) / "scenarios/mbzirc2020_c3";
-  std::filesystem::copy(src / "arena.yaml", dir / "arena.yaml");
-  std::filesystem::create_directories(dir / "robots");
-  std::filesystem::copy(src / "robots/m210.yaml", dir / "robots/m210.yaml");
-  std::ofstream(dir / "s.yaml") << "name: t\narena: arena.yaml\nseed: 3\n"
-                                   "robots:\n  - {name: m210_1, profile: robots/m210.yaml, start: [-1.0, -12.0, 0.0], yaw: 1.5708}\n";
-  auto scenario = sim::loadScenario(dir / "s.yaml");
+  auto scenario = sim::loadScenario(testing::writeArenaScenario(dir, {"{name: m210_1, profile: robots/m210.yaml, start: [-1.0, -12.0, 0.0], yaw: 1.5708}"}, "seed: 3\n"));
   const auto onboard = robot::loadOnboardConfig(src / "onboard/m210.yaml");
   comm::InProcessNetwork net(1);
   sim::Simulation simulation(std::move(scenario), net);

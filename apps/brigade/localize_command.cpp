@@ -17,28 +17,11 @@
 #include "brigade/sim/ray_caster.hpp"
 #include "brigade/sim/sensor_models.hpp"
 #include "commands.hpp"
+#include "number_list.hpp"
 
 namespace brigade::app {
 namespace {
 
-std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count,
-                                 const char* layout) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(field, &used));
-      if (used != field.size()) throw std::invalid_argument(field);
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}: '{}' is not a number", option, field));
-    }
-    if (!std::isfinite(v.back())) throw Error(fmt::format("{}: '{}' is not finite", option, field));
-  }
-  if (v.size() != count) throw Error(fmt::format("{}: expected {}, got '{}'", option, layout, text));
-  return v;
-}
 
 msgs::PointCloud readScan(const std::string& path) {
   const std::string ext = io::extensionOf(path);
@@ -296,11 +279,11 @@ void addLocalizeCommand(CLI::App& app, Action& action) {
       so.iterations = o->iterations;
       so.global = o->global;
       if (!o->init.empty()) {
-        const auto v = parseNumbers(o->init, "--init", 4, "x,y,z,yaw");
+        const auto v = parseNumberList(o->init, "--init", 4, "x,y,z,yaw");
         so.init = {v[0], v[1], v[2], v[3]};
       }
       if (!o->box.empty()) {
-        const auto v = parseNumbers(o->box, "--box", 6, "xmin,ymin,zmin,xmax,ymax,zmax");
+        const auto v = parseNumberList(o->box, "--box", 6, "xmin,ymin,zmin,xmax,ymax,zmax");
         const Eigen::Vector3d lo(v[0], v[1], v[2]), hi(v[3], v[4], v[5]);
         if ((lo.array() >= hi.array()).any()) throw Error("--box: every min must be below its max");
         so.box = Eigen::AlignedBox3d(lo, hi);

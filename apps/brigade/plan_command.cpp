@@ -9,24 +9,14 @@
 #include "brigade/map/nav_grid.hpp"
 #include "brigade/planning/global_planner.hpp"
 #include "commands.hpp"
+#include "number_list.hpp"
 
 namespace brigade::app {
 
 namespace {
 
 Eigen::Vector3d parsePoint(const std::string& text, const std::string& option, int dims) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(field, &used));
-      if (used != field.size()) throw std::invalid_argument(field);
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}: '{}' is not a number", option, field));
-    }
-  }
+  const std::vector<double> v = parseNumberList(text, option);
   if (v.size() != 2 && v.size() != 3) throw Error(fmt::format("{}: expected x,y or x,y,z, got '{}'", option, text));
   if (dims == 3 && v.size() != 3) throw Error(fmt::format("{}: a 3D plan needs x,y,z", option));
   return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};

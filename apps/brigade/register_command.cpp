@@ -1,7 +1,6 @@
 // brigade register: one cloud against another (ring-free point-to-plane ICP, coarse to fine).
 #include <chrono>
 #include <iostream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -9,29 +8,9 @@
 #include "brigade/io/pointcloud_io.hpp"
 #include "brigade/odometry/registration.hpp"
 #include "commands.hpp"
+#include "number_list.hpp"
 
 namespace brigade::app {
-
-namespace {
-
-std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t count) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(field, &used));
-      if (used != field.size()) throw std::invalid_argument(field);
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}: '{}' is not a number", option, field));
-    }
-  }
-  if (v.size() != count) throw Error(fmt::format("{}: expected {} comma-separated numbers, got '{}'", option, count, text));
-  return v;
-}
-
-}  // namespace
 
 void addRegisterCommand(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("register", "Register SOURCE onto TARGET (PCD or PLY; point-to-plane ICP, no rings needed)");
@@ -48,7 +27,7 @@ void addRegisterCommand(CLI::App& app, Action& action) {
     action = [o] {
       Pose3 init = Pose3::Identity();
       if (!o->init.empty()) {
-        const auto v = parseNumbers(o->init, "--init", 6);
+        const auto v = parseNumberList(o->init, "--init", 6, "x,y,z,roll,pitch,yaw");
         init = makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
       }
       const auto source = io::readPointCloud(o->source);

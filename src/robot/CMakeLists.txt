@@ -1,3 +1,3 @@
 brigade_module(robot
-  SOURCES src/onboard_config.cpp src/odometry_node.cpp src/team_config.cpp
-  PUBLIC_DEPS brigade::core brigade::msgs brigade::comm brigade::odometry)
+  SOURCES src/onboard_config.cpp src/odometry_node.cpp src/team_config.cpp src/localization_node.cpp
+  PUBLIC_DEPS brigade::core brigade::msgs brigade::map brigade::comm brigade::odometry brigade::localization)

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "brigade/odometry/pose_solver.hpp"
+#include "neighbourhood.hpp"
 
 namespace brigade::odometry {
 
@@ -302,19 +303,10 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
     for (const auto& q : corners.points) {
       const Eigen::Vector3f x = R * q + t;
       if (edge_map_.nearest(x, k, nb, d2) < k || d2[k - 1] > max_sq) continue;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < k; ++i) mean += nb[i].cast<double>();
-      mean /= static_cast<double>(k);
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (std::size_t i = 0; i < k; ++i) {
-        const Eigen::Vector3d e = nb[i].cast<double>() - mean;
-        cov += e * e.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(cov);
-      if (es.eigenvalues()(2) <= p.line_eigen_ratio * es.eigenvalues()(1)) continue;
-      const Eigen::Vector3d u = es.eigenvectors().col(2);
-      lines.push_back({x.cast<double>() - c, mean + 0.1 * u - c, mean - 0.1 * u - c});
+      const Neighbourhood nh = principalAxes(nb, k);
+      if (nh.eigenvalues(2) <= p.line_eigen_ratio * nh.eigenvalues(1)) continue;
+      const Eigen::Vector3d u = nh.axes.col(2);
+      lines.push_back({x.cast<double>() - c, nh.mean + 0.1 * u - c, nh.mean - 0.1 * u - c});
     }
     for (const auto& q : surfs.points) {
       const Eigen::Vector3f x = R * q + t;
@@ -322,21 +314,12 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
       // The plane through the neighbours' centroid along their least-spread direction. (A-LOAM
       // solves n . x = -1, which breaks down for planes through the map origin: here the ground
       // under the robot's start.)
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < k; ++i) mean += nb[i].cast<double>();
-      mean /= static_cast<double>(k);
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (std::size_t i = 0; i < k; ++i) {
-        const Eigen::Vector3d e = nb[i].cast<double>() - mean;
-        cov += e * e.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(cov);
+      const Neighbourhood nh = principalAxes(nb, k);
       // A plane, not a line: neighbours along one ring's arc fit any plane through the arc, and
       // the tilted normals they give pull a climbing UAV's pitch (0.03 rad per metre climbed).
-      if (!(es.eigenvalues()(1) > p.plane_min_spread * es.eigenvalues()(2))) continue;
-      const Eigen::Vector3d n = es.eigenvectors().col(0);
-      const double d = -n.dot(mean);
+      if (!(nh.eigenvalues(1) > p.plane_min_spread * nh.eigenvalues(2))) continue;
+      const Eigen::Vector3d n = nh.axes.col(0);
+      const double d = -n.dot(nh.mean);
       bool flat = true;
       for (std::size_t i = 0; i < k && flat; ++i) flat = std::abs(n.dot(nb[i].cast<double>()) + d) <= p.plane_residual_m;
       if (!flat) continue;

@@ -7,6 +7,7 @@
 #include "brigade/odometry/features.hpp"
 #include "brigade/odometry/kd_tree.hpp"
 #include "brigade/odometry/pose_solver.hpp"
+#include "neighbourhood.hpp"
 
 namespace brigade::odometry {
 
@@ -50,19 +51,12 @@ NormalCloud withNormals(std::vector<Eigen::Vector3f> points, int k, double plana
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const std::size_t n = nc.tree.nearest(pts[i], static_cast<std::size_t>(k), idx.data(), d2.data());
     if (n < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < n; ++j) mean += pts[idx[j]].cast<double>();
-    mean /= static_cast<double>(n);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      const Eigen::Vector3d e = pts[idx[j]].cast<double>() - mean;
-      cov += e * e.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    es.computeDirect(cov);
-    const double l0 = es.eigenvalues()(0), l1 = es.eigenvalues()(1);
+    std::vector<Eigen::Vector3f> near(n);
+    for (std::size_t j = 0; j < n; ++j) near[j] = pts[idx[j]];
+    const Neighbourhood nh = principalAxes(near.data(), n);
+    const double l0 = nh.eigenvalues(0), l1 = nh.eigenvalues(1);
     if (!(l1 > 0) || 1.0 - l0 / l1 < planarity_min) continue;
-    nc.normals[i] = es.eigenvectors().col(0);
+    nc.normals[i] = nh.axes.col(0);
     nc.usable[i] = 1;
   }
   return nc;

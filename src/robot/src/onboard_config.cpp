@@ -27,6 +27,8 @@ void OnboardConfig::visit(ParamVisitor& v) {
   v.group("odometry", odometry, "LIDAR odometry and mapping (LOAM)");
   v.value("odometry_uses_gyro", odometry_uses_gyro, "LOAM predicts and deskews rotations with the IMU's rates");
   v.group("odometry_compute", odometry_compute, "onboard time of one LOAM scan");
+  v.group("localization", localization, "Monte Carlo localization on the prior map");
+  v.group("localization_compute", localization_compute, "onboard time of one filter update");
 }
 
 OnboardConfig loadOnboardConfig(const std::filesystem::path& file) { return loadParams<OnboardConfig>(file); }

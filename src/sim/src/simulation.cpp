@@ -227,11 +227,15 @@ void Simulation::start() {
     scheduleEvery(secondsToDuration(1.0 / prof.imu.rate_hz), phase, [this, r] {
       if (r->crashed) return;
       const Pose3 p = r->pose();
-      // The gyro measures every body rate (a UAV tilts as it accelerates): from the pose 10 ms ago.
-      const Pose3 before = r->poseAt(network_->now() - std::chrono::milliseconds(10));
-      const Eigen::AngleAxisd turn(before.linear().transpose() * p.linear());
-      const Eigen::Vector3d w = turn.angle() > 0 ? Eigen::Vector3d(turn.axis() * turn.angle() / 0.01)
-                                                 : Eigen::Vector3d(0, 0, r->uav ? r->uav->yawRate() : r->ugv->yawRate());
+      // The gyro measures every body rate (a UAV tilts as it accelerates): the rotation over the
+      // last physics step (the IMU fires between steps, so not "10 ms before now").
+      Eigen::Vector3d w(0, 0, r->uav ? r->uav->yawRate() : r->ugv->yawRate());
+      if (r->history.size() >= 2) {
+        const auto& [t1, p1] = r->history[r->history.size() - 1];
+        const auto& [t0, p0] = r->history[r->history.size() - 2];
+        const Eigen::AngleAxisd turn(p0.linear().transpose() * p1.linear());
+        if (turn.angle() > 0 && t1 > t0) w = turn.axis() * turn.angle() / toSeconds(t1 - t0);
+      }
       const Eigen::Vector3d a = r->uav ? r->uav->acceleration() : Eigen::Vector3d::Zero();
       auto m = r->imu->measure(p, w, a, network_->now(), r->imu_count++);
       m.header.frame_id = r->spec.name + "/imu";

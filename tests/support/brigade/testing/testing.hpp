@@ -3,8 +3,10 @@
 // self-cleaning temporary folders.
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,25 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+#ifdef BRIGADE_SOURCE_DIR
+/// A scenario in `dir` on the shipped arena with the given robots (YAML list items, e.g.
+/// "{name: m210_1, profile: robots/m210.yaml, start: [-1, -12, 0], yaw: 1.5708}") and extra
+/// top-level lines; copies the arena and the robot profiles it needs. Returns its path. Needs
+/// BRIGADE_SOURCE_DIR.
+inline std::filesystem::path writeArenaScenario(const TempDir& dir, const std::vector<std::string>& robots,
+                                                const std::string& extra = "") {
+  const auto src = std::filesystem::path(BRIGADE_SOURCE_DIR) / "scenarios/mbzirc2020_c3";
+  std::filesystem::copy(src / "arena.yaml", dir / "arena.yaml", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::create_directories(dir / "robots");
+  for (const char* p : {"m600.yaml", "m210.yaml", "siar.yaml"})
+    std::filesystem::copy(src / "robots" / p, dir / "robots" / p, std::filesystem::copy_options::overwrite_existing);
+  std::ofstream out(dir / "scenario.yaml");
+  out << "name: test\narena: arena.yaml\n" << extra << "robots:\n";
+  for (const auto& r : robots) out << "  - " << r << "\n";
+  return dir / "scenario.yaml";
+}
+#endif
 
 }  // namespace brigade::testing
 

@@ -11,6 +11,7 @@
 #include "brigade/comm/compute_stage.hpp"
 #include "brigade/core/angles.hpp"
 #include "brigade/core/params.hpp"
+#include "brigade/localization/params.hpp"
 #include "brigade/odometry/params.hpp"
 
 namespace brigade::robot {
@@ -33,6 +34,9 @@ struct OnboardConfig {
   bool odometry_uses_gyro = true;  ///< predict and deskew rotations with the IMU's rates
   /// What one LOAM scan costs on the robot's computer (charged in simulated time).
   comm::ComputeLatency odometry_compute{.mean_ms = 25.0, .jitter_ms = 5.0, .min_ms = 10.0};
+  localization::LocalizerParams localization;  ///< map-based MCL (a UGV runs it in UGV mode)
+  /// What one filter update costs on the robot's computer.
+  comm::ComputeLatency localization_compute{.mean_ms = 8.0, .jitter_ms = 2.0, .min_ms = 3.0};
   void visit(ParamVisitor& v);
 };
 
