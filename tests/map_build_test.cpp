@@ -60,7 +60,7 @@ TEST(MapBuild, ATeamFileThatDisagreesWithTheFieldIsRefusedBeforeAnySimulation) {
   std::filesystem::create_directories(dir / "onboard");
   for (const char* p : {"m600", "m210", "siar"})
     std::filesystem::copy(kSource / "scenarios/mbzirc2020_c3/onboard" / (std::string(p) + ".yaml"), dir / "onboard" / (std::string(p) + ".yaml"));
-  std::ofstream(dir / "team.yaml") << "robots:\n"
+  std::ofstream(dir / "team.yaml") << "datum: [24.4167, 54.4350, 5.0]\nrobots:\n"
                                       "  - {name: m600, onboard: onboard/m600.yaml, start: [-4.0, -12.0, 0.0], yaw: 1.5708}\n"
                                       "  - {name: m210_1, onboard: onboard/m210.yaml, start: [-1.0, -11.0, 0.0], yaw: 1.5708}\n"
                                       "  - {name: m210_2, onboard: onboard/m210.yaml, start: [2.0, -12.0, 0.0], yaw: 1.5708}\n"

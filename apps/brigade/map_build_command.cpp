@@ -106,7 +106,8 @@ void addMapBuildCommand(CLI::App* map, Action& action) {
       for (auto& r : scenario.spec.robots) r.loaded.thermal_cameras.clear();
 
       const std::filesystem::path out = o->out;
-      std::filesystem::create_directories(out);
+      if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+        throw FileError(out, "--out must be a folder, this is a file");
       const sim::World world = scenario.world;  // the truth, for scoring only
       comm::InProcessNetwork network(1);
       sim::Simulation simulation(std::move(scenario), network);
@@ -208,7 +209,61 @@ void addMapBuildCommand(CLI::App* map, Action& action) {
       if (live) std::cout << "\n";
       network.runUntil(Time::fromSeconds(t + 0.5));  // the last results leave the compute stages
 
+      // Calibrations from the flight (the robot's side: fixes and compass against its estimate).
+      map::PriorMapCalibration cal;
+      nlohmann::json cal_json = nlohmann::json::object();
+      Mapper* flyer = nullptr;
+      for (const auto& m : mappers)
+        if (m->uav) flyer = m.get();
+      if (!flyer) throw Error("map build: no UAV flew, so the GPS frame and the compass cannot be calibrated");
+      {
+        // The simulated GPS reports the arena's ENU at the scenario's geo origin; the team's datum
+        // may sit elsewhere: the known translation is the geo origin in the datum's ENU.
+        const Eigen::Vector2d known_gps =
+            -enu.toEnu(GeoPoint{spec.geo_origin[0], spec.geo_origin[1], spec.geo_origin[2]}).head<2>();
+        std::vector<Eigen::Vector2d> from, to;
+        for (const auto& [tt, e] : flyer->gps_enu)
+          if (flyer->estimate.covers(tt)) {
+            from.push_back(e);
+            to.push_back(flyer->estimate.at(tt).translation().head<2>());
+          }
+        const map::GpsFrameFit fit = map::fitGpsFrame(from, to);
+        // Nothing is written from a flight too short to observe the frame: no made-up numbers.
+        constexpr std::size_t kMinFixes = 20;
+        constexpr double kMinSpan = 10.0;
+        if (fit.inliers < kMinFixes || fit.span_m < kMinSpan)
+          throw Error(fmt::format("map build: {} usable GPS fixes over {:.1f} m of flight: too little to calibrate the GPS frame "
+                                  "(need {} over {:.0f} m); fly longer (--max-seconds) or further (--flight)",
+                                  fit.inliers, fit.span_m, kMinFixes, kMinSpan));
+        cal.gps_to_map_xy = fit.translation;
+        cal.gps_to_map_yaw_rad = wrapAngle(fit.yaw);
+        cal.gps_sigma_m = std::max(0.05, fit.rms_m);
+        std::vector<double> offsets, true_offsets;
+        for (const auto& [tt, yaw] : flyer->compass) {
+          if (!flyer->estimate.covers(tt)) continue;
+          offsets.push_back(angleDifference(yawOf(flyer->estimate.at(tt)), yaw));
+          if (flyer->truth.covers(tt)) true_offsets.push_back(angleDifference(yawOf(flyer->truth.at(tt)), yaw));
+        }
+        cal.compass_offset_rad = wrapAngle(circularMean(offsets));
+        double sq = 0;
+        for (double v : offsets) sq += std::pow(angleDifference(v, cal.compass_offset_rad), 2);
+        cal.compass_sigma_rad = offsets.empty() ? 0.05 : std::max(0.005, std::sqrt(sq / static_cast<double>(offsets.size())));
+        cal_json = {{"gps_to_map_xy", {cal.gps_to_map_xy.x(), cal.gps_to_map_xy.y()}},
+                    {"gps_to_map_yaw_rad", cal.gps_to_map_yaw_rad},
+                    {"gps_sigma_m", cal.gps_sigma_m},
+                    {"gps_fixes_used", fit.inliers},
+                    {"gps_fixes_rejected", fit.outliers},
+                    {"compass_offset_rad", cal.compass_offset_rad},
+                    {"compass_sigma_rad", cal.compass_sigma_rad},
+                    {"gps_fixes_span_m", fit.span_m},
+                    {"known_gps_to_map_xy", {known_gps.x(), known_gps.y()}},
+                    {"known_compass_offset_rad", wrapAngle(circularMean(true_offsets))}};
+      }
+
       // Outputs: the robots' map and trajectories.
+      std::error_code made;
+      std::filesystem::create_directories(out, made);
+      if (made) throw FileError(out, "cannot create the output folder: " + made.message());
       const auto merged_points = merged.points();
       merged.writeOctomap(out / "map.bt");
       msgs::PointCloud cloud;
@@ -219,18 +274,14 @@ void addMapBuildCommand(CLI::App* map, Action& action) {
       double worst_drift = 0, worst_max = 0, worst_ape = 0, worst_rpe = 0, worst_ms = 0, worst_p95 = 0;
       std::size_t total_scans = 0;
       std::unordered_map<std::uint64_t, Eigen::Vector3f> all_hits;
-      Mapper* flyer = nullptr;
       for (const auto& m : mappers) {
-        if (m->uav) flyer = m.get();
-        // Truth at the estimates' stamps.
-        TimedPoses truth_at_est;
+        // Truth at the estimates' stamps (estimates the truth does not cover are left out).
+        TimedPoses truth_at_est, est;
         for (std::size_t i = 0; i < m->estimate.size(); ++i)
-          if (m->truth.covers(m->estimate.t[i])) truth_at_est.add(m->estimate.t[i], m->truth.at(m->estimate.t[i]));
-        TimedPoses est = m->estimate;
-        while (est.size() > truth_at_est.size()) {  // keep the estimates the truth covers
-          est.t.erase(est.t.begin());
-          est.poses.erase(est.poses.begin());
-        }
+          if (m->truth.covers(m->estimate.t[i])) {
+            truth_at_est.add(m->estimate.t[i], m->truth.at(m->estimate.t[i]));
+            est.add(m->estimate.t[i], m->estimate.poses[i]);
+          }
         const auto est_traj = toTrajectory(est), true_traj = toTrajectory(truth_at_est);
         io::writeTumTrajectory(out / fmt::format("trajectory_est_{}.tum", m->name), est_traj);
         io::writeTumTrajectory(out / fmt::format("trajectory_true_{}.tum", m->name), true_traj);
@@ -292,40 +343,6 @@ void addMapBuildCommand(CLI::App* map, Action& action) {
         total_scans += m->node->statistics().scans;
       }
 
-      // Calibrations from the flight (the robot's side: fixes and compass against its estimate).
-      map::PriorMapCalibration cal;
-      nlohmann::json cal_json = nlohmann::json::object();
-      if (flyer) {
-        std::vector<Eigen::Vector2d> from, to;
-        for (const auto& [tt, e] : flyer->gps_enu)
-          if (flyer->estimate.covers(tt)) {
-            from.push_back(e);
-            to.push_back(flyer->estimate.at(tt).translation().head<2>());
-          }
-        const PlanarFit fit = robustPlanarFit(from, to);
-        cal.gps_to_map_xy = fit.translation;
-        cal.gps_to_map_yaw_rad = wrapAngle(fit.yaw);
-        cal.gps_sigma_m = std::max(0.05, fit.rms_m);
-        std::vector<double> offsets, true_offsets;
-        for (const auto& [tt, yaw] : flyer->compass) {
-          if (!flyer->estimate.covers(tt)) continue;
-          offsets.push_back(angleDifference(yawOf(flyer->estimate.at(tt)), yaw));
-          if (flyer->truth.covers(tt)) true_offsets.push_back(angleDifference(yawOf(flyer->truth.at(tt)), yaw));
-        }
-        cal.compass_offset_rad = wrapAngle(circularMean(offsets));
-        double sq = 0;
-        for (double v : offsets) sq += std::pow(angleDifference(v, cal.compass_offset_rad), 2);
-        cal.compass_sigma_rad = offsets.empty() ? 0.05 : std::max(0.005, std::sqrt(sq / static_cast<double>(offsets.size())));
-        cal_json = {{"gps_to_map_xy", {cal.gps_to_map_xy.x(), cal.gps_to_map_xy.y()}},
-                    {"gps_to_map_yaw_rad", cal.gps_to_map_yaw_rad},
-                    {"gps_sigma_m", cal.gps_sigma_m},
-                    {"gps_fixes_used", fit.inliers},
-                    {"gps_fixes_rejected", fit.outliers},
-                    {"compass_offset_rad", cal.compass_offset_rad},
-                    {"compass_sigma_rad", cal.compass_sigma_rad},
-                    {"known_gps_to_map", "identity (the simulated GPS frame is the arena's ENU at the datum)"},
-                    {"known_compass_offset_rad", wrapAngle(circularMean(true_offsets))}};
-      }
       map::savePriorMapCalibration(out / "calibration.yaml", cal);
 
       std::vector<Eigen::Vector3d> hits;

@@ -102,54 +102,5 @@ double coveredShare(const std::vector<Eigen::Vector3d>& samples, const std::vect
   return static_cast<double>(hit) / static_cast<double>(samples.size());
 }
 
-PlanarFit robustPlanarFit(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to, double floor_m) {
-  PlanarFit fit;
-  const std::size_t n = std::min(from.size(), to.size());
-  if (n < 2) return fit;
-  std::vector<char> use(n, 1);
-  for (int iter = 0; iter < 20; ++iter) {
-    Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (use[i]) ca += from[i], cb += to[i], ++m;
-    if (m < 2) break;
-    ca /= static_cast<double>(m);
-    cb /= static_cast<double>(m);
-    double sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!use[i]) continue;
-      const Eigen::Vector2d a = from[i] - ca, b = to[i] - cb;
-      sxx += a.dot(b);
-      sxy += a.x() * b.y() - a.y() * b.x();
-    }
-    fit.yaw = std::atan2(sxy, sxx);
-    const Eigen::Rotation2Dd R(fit.yaw);
-    fit.translation = cb - R * ca;
-    std::vector<double> res(n);
-    for (std::size_t i = 0; i < n; ++i) res[i] = (R * from[i] + fit.translation - to[i]).norm();
-    std::vector<double> used;
-    for (std::size_t i = 0; i < n; ++i)
-      if (use[i]) used.push_back(res[i]);
-    std::nth_element(used.begin(), used.begin() + static_cast<std::ptrdiff_t>(used.size() / 2), used.end());
-    const double med = used[used.size() / 2];
-    std::vector<double> dev;
-    for (double r : used) dev.push_back(std::abs(r - med));
-    std::nth_element(dev.begin(), dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2), dev.end());
-    const double gate = std::max(floor_m, med + 3.0 * 1.4826 * dev[dev.size() / 2]);
-    bool changed = false;
-    double sq = 0;
-    fit.inliers = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const char keep = res[i] <= gate;
-      changed |= keep != use[i];
-      use[i] = keep;
-      if (keep) sq += res[i] * res[i], ++fit.inliers;
-    }
-    fit.outliers = n - fit.inliers;
-    fit.rms_m = fit.inliers ? std::sqrt(sq / static_cast<double>(fit.inliers)) : 0;
-    if (!changed) break;
-  }
-  return fit;
-}
 
 }  // namespace brigade::app

@@ -1,7 +1,7 @@
 #pragma once
 // Evaluation of a mapping run against ground truth (the simulator's side: the robots never see
 // any of this): odometry drift in KITTI's manner, map accuracy and coverage against the true
-// surfaces, and the robust calibrations of the GPS frame and the compass from a flight.
+// surfaces.
 
 #include <unordered_map>
 #include <vector>
@@ -44,15 +44,5 @@ std::vector<Eigen::Vector3d> groundFloorInnerWallSamples(const sim::World& world
 double coveredShare(const std::vector<Eigen::Vector3d>& samples, const std::vector<Eigen::Vector3f>& map_points,
                     double radius = 0.2);
 
-struct PlanarFit {
-  Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-  double yaw = 0;
-  double rms_m = 0;      ///< over the inliers
-  std::size_t inliers = 0, outliers = 0;
-};
-/// The 2D rigid transform taking `from` onto `to`, robust to faults: iteratively refitted on the
-/// pairs within max(3 x 1.4826 MAD, floor_m) of the last fit.
-PlanarFit robustPlanarFit(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to,
-                          double floor_m = 0.5);
 
 }  // namespace brigade::app

@@ -47,6 +47,7 @@ void addRegisterCommand(CLI::App& app, Action& action) {
                                 {"mode", "point-to-plane ICP (ring-free)"},
                                 {"transform", transform},
                                 {"xyz_rpy", {t.x(), t.y(), t.z(), rpy.roll, rpy.pitch, rpy.yaw}},
+                                {"converged", r.converged},
                                 {"fitness", r.fitness},
                                 {"rmse_m", r.rmse_m},
                                 {"iterations", r.iterations},
@@ -62,6 +63,11 @@ void addRegisterCommand(CLI::App& app, Action& action) {
                                    r.target_from_source.matrix()(i, 1), r.target_from_source.matrix()(i, 2),
                                    r.target_from_source.matrix()(i, 3));
         std::cout << fmt::format("fitness {:.3f}, rmse {:.3f} m, {} iterations, {:.0f} ms\n", r.fitness, r.rmse_m, r.iterations, ms);
+      }
+      if (!r.converged) {
+        std::cerr << fmt::format("brigade: registration did not converge: {:.0f} % of the source matched (need {:.0f} %); "
+                                 "give a closer --init\n", 100.0 * r.fitness, 100.0 * odometry::RegistrationParams{}.min_fitness);
+        return 4;
       }
       return 0;
     };

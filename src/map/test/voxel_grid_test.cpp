@@ -65,3 +65,56 @@ TEST(VoxelGrid, ArenaMapExpandsToTheReadmeCellCount) {
 
 }  // namespace
 }  // namespace brigade::map
+
+#include "brigade/map/prior_map_calibration.hpp"
+
+namespace brigade::map {
+namespace {
+
+// The paper's GPS faults against a mapped trajectory: minutes of drift at 0.033 m/s, then a 15 m
+// jump; the fit must land on the true frame as if they were not there.
+TEST(GpsFrameFit, IgnoresTheDriftAndTheJump) {
+  const double yaw = 0.02;
+  const Eigen::Vector2d t(1.5, -0.7);
+  const Eigen::Rotation2Dd R(yaw);
+  std::vector<Eigen::Vector2d> enu, mapped;
+  std::uint32_t state = 12345;
+  auto noise = [&] {  // a small LCG: +-0.5 m, deterministic
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<double>(state >> 8) / 16777216.0 - 0.5);
+  };
+  for (int k = 0; k < 1200; ++k) {  // 240 s at 5 Hz round an 18 m loop
+    const double s = k * 0.2;
+    const Eigen::Vector2d map_xy = 18.0 * Eigen::Vector2d(std::cos(s / 7.2), std::sin(s / 7.2));
+    Eigen::Vector2d fix = R.inverse() * (map_xy - t) + Eigen::Vector2d(noise(), noise());
+    if (s > 60 && s < 150) fix += 0.033 * (s - 60) * Eigen::Vector2d(0.8, -0.6);  // drift, up to 3 m
+    if (s > 180 && s < 200) fix += Eigen::Vector2d(15.0, 0.0);                      // the jump
+    enu.push_back(fix);
+    mapped.push_back(map_xy);
+  }
+  const GpsFrameFit fit = fitGpsFrame(enu, mapped);
+  // The drift's first 0.5 m hide in the noise; what the gate lets through of it stays small.
+  EXPECT_LT((fit.translation - t).norm(), 0.15);
+  EXPECT_LT(std::abs(fit.yaw - yaw), 0.005);
+  EXPECT_GT(fit.outliers, 100u);  // the jump's 100 fixes at least
+  EXPECT_LT(fit.rms_m, 0.5);
+  EXPECT_GT(fit.span_m, 30.0);
+}
+
+TEST(GpsFrameFit, APlainLeastSquaresFitIsPulledByTheSameFaults) {
+  // The reason for the gate: with every pair kept the jump alone moves the frame by metres.
+  std::vector<Eigen::Vector2d> enu, mapped;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d p = 18.0 * Eigen::Vector2d(std::cos(k * 0.03), std::sin(k * 0.03));
+    mapped.push_back(p);
+    enu.push_back(k >= 150 ? Eigen::Vector2d(p + Eigen::Vector2d(15, 0)) : p);
+  }
+  const GpsFrameFit gated = fitGpsFrame(enu, mapped);
+  EXPECT_LT(gated.translation.norm(), 1e-6);
+  // Every pair within the gate: the least-squares answer.
+  const GpsFrameFit ungated = fitGpsFrame(enu, mapped, 1e9);
+  EXPECT_GT(ungated.translation.norm(), 3.0);
+}
+
+}  // namespace
+}  // namespace brigade::map

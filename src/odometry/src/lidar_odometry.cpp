@@ -116,7 +116,8 @@ OdometryEstimate LidarOdometry::process(const msgs::PointCloud& cloud, double st
   Pose3 map_from_lidar = map_from_lidar_ * predicted;
   const bool usable = static_cast<int>(features.flat.size() + features.less_flat.size()) >= params_.degeneracy.min_features;
   if (scans_ == 0) {
-    map_from_lidar = map_from_lidar_;
+    map_from_lidar = map_from_lidar_;  // the surveyed start: measured, unless the scan says nothing
+    est.reliable = usable;
   } else if (!usable) {
     est.reliable = false;
   } else {

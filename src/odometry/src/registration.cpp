@@ -20,6 +20,7 @@ void RegistrationParams::visit(ParamVisitor& v) {
   v.value("huber_m", huber_m, "Huber loss scale [m]", positive<double>());
   v.value("converged_translation_m", converged_translation_m, "stage ends below this step [m]", positive<double>());
   v.value("converged_rotation_rad", converged_rotation_rad, "stage ends below this step [rad]", positive<double>());
+  v.value("min_fitness", min_fitness, "share of matched source points for a registration to count", {.min = 0.0, .max = 1.0});
   v.check(voxel_m.size() == max_correspondence_m.size() && !voxel_m.empty(), "max_correspondence_m",
           "needs one entry per voxel_m entry");
 }
@@ -108,6 +109,7 @@ RegistrationResult registerClouds(const std::vector<Eigen::Vector3f>& source_in,
     }
   }
   result.target_from_source = T;
+  result.converged = result.fitness >= params.min_fitness;
   return result;
 }
 

@@ -142,9 +142,7 @@ TEST(LidarOdometry, EmptyScanIsFlaggedAndFinite) {
   for (int k = 0; k < 3; ++k) {
     const auto est = odom.process(empty, 0.1 * k);
     EXPECT_TRUE(est.pose.matrix().allFinite());
-    if (k > 0) {
-      EXPECT_FALSE(est.reliable);
-    }
+    EXPECT_FALSE(est.reliable);
   }
 }
 

@@ -38,12 +38,23 @@ TEST(Registration, RecoversAKnownMotionOfASyntheticScan) {
   // Two 16-ring scans from different places sample different lines of the walls.
   EXPECT_LT(angleBetween(r.target_from_source, truth), 0.005);
   EXPECT_GT(r.fitness, 0.6);
+  EXPECT_TRUE(r.converged);
+}
+
+TEST(Registration, CloudsThatDoNotOverlapDoNotConverge) {
+  const auto world = testing::structuredHall();
+  const auto a = testing::scanWorld(world, [](double) { return makePose(0, 0, 1.5); });
+  std::vector<Eigen::Vector3f> far = a.points;
+  for (auto& p : far) p += Eigen::Vector3f(500, 0, 0);  // nowhere near, beyond every match distance
+  const auto r = registerClouds(far, a.points, Pose3::Identity());
+  EXPECT_FALSE(r.converged);
 }
 
 TEST(Registration, PointsAtTheOriginAreDropped) {
   std::vector<Eigen::Vector3f> none(100, Eigen::Vector3f::Zero());
   const auto r = registerClouds(none, none, Pose3::Identity());
   EXPECT_EQ(r.source_points, 0u);
+  EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.target_from_source.isApprox(Pose3::Identity()));
 }
 

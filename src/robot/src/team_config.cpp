@@ -14,9 +14,10 @@ void TeamRobot::visit(ParamVisitor& v) {
 }
 
 void TeamConfig::visit(ParamVisitor& v) {
-  v.values("datum", datum, "latitude [deg], longitude [deg], altitude [m] of the map origin", {}, 3);
+  v.values("datum", datum, "latitude [deg], longitude [deg], altitude [m] of the map origin (required)", {}, 3);
   v.list("robots", robots, "the team");
-  v.check(datum.size() == 3 && std::abs(datum[0]) <= 90 && std::abs(datum[1]) <= 180, "datum",
+  v.check(datum.size() == 3, "datum", "is required: [latitude, longitude, altitude] of the map origin");
+  v.check(datum.size() != 3 || (std::abs(datum[0]) <= 90 && std::abs(datum[1]) <= 180), "datum",
           "must be latitude within +-90 and longitude within +-180");
 }
 

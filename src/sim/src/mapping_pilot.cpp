@@ -91,7 +91,7 @@ double MappingPilots::progress() const {
   for (const auto& p : pilots_) {
     double f;
     if (p->uav) {
-      const double levels = static_cast<double>(params_.heights_m.size()) + 1.0;
+      const double levels = static_cast<double>(params_.heights_m.size()) + (params_.overfly_height_m > 0 ? 1.0 : 0.0);
       f = p->phase == Pilot::Phase::Done ? 1.0
           : p->phase == Pilot::Phase::Cross ? (levels - 0.5) / levels
                                             : (static_cast<double>(p->level) + std::min(1.0, p->swept / (2 * kPi))) / levels;

@@ -6,8 +6,10 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "brigade/core/params.hpp"
 
@@ -33,6 +35,20 @@ struct PriorMapCalibration {
 
   void visit(ParamVisitor& v);
 };
+
+/// The GPS frame in the map frame from pairs (a fix in the datum's ENU, the robot's mapped
+/// position at the fix's time), robust to the faults the paper met (minutes of drift, a 15 m
+/// jump): refitted on the pairs within max(floor, median + 3 x 1.4826 MAD) of the last fit until
+/// the set settles.
+struct GpsFrameFit {
+  Eigen::Vector2d translation = Eigen::Vector2d::Zero();
+  double yaw = 0;
+  double rms_m = 0;  ///< over the inliers
+  std::size_t inliers = 0, outliers = 0;
+  double span_m = 0;  ///< extent of the inliers' mapped positions: what the yaw rests on
+};
+GpsFrameFit fitGpsFrame(const std::vector<Eigen::Vector2d>& enu, const std::vector<Eigen::Vector2d>& mapped,
+                        double floor_m = 0.5);
 
 /// Reads DIR/calibration.yaml (or any file); throws ParamError naming the file and key.
 PriorMapCalibration loadPriorMapCalibration(const std::filesystem::path& file);

@@ -22,6 +22,7 @@ struct RegistrationParams {
   double huber_m = 0.1;
   double converged_translation_m = 1e-4;
   double converged_rotation_rad = 1e-5;
+  double min_fitness = 0.3;          ///< share of matched source points for a registration to count
   void visit(ParamVisitor& v);
 };
 
@@ -31,6 +32,9 @@ struct RegistrationResult {
   double rmse_m = 0;       ///< point-to-plane RMS over those matches
   int iterations = 0;
   std::size_t source_points = 0, target_points = 0;  ///< after dropping points at the origin
+  /// The last stage matched at least `min_fitness` of the source (else the clouds do not overlap
+  /// where the guess put them, and the transform is not to be trusted).
+  bool converged = false;
 };
 
 /// Points at the origin (no return) and non-finite points are dropped first.

@@ -25,8 +25,9 @@ struct TeamRobot {
 };
 
 struct TeamConfig {
-  /// Latitude, longitude [deg] and altitude [m] of the map frame's origin (ENU).
-  std::vector<double> datum{24.4167, 54.4350, 5.0};
+  /// Latitude, longitude [deg] and altitude [m] of the map frame's origin (ENU). Required: the
+  /// team surveys it; no default could be right.
+  std::vector<double> datum;
   std::vector<TeamRobot> robots;
   std::filesystem::path file;  ///< where it was read from (not a key)
 

@@ -1,8 +1,9 @@
 #pragma once
 // The prior-map flight of the paper (Section 3.1: "at different altitudes, from 2 meters to the
-// building top"), scripted from ground truth as a team's pilot would fly it: one UAV takes off,
-// loops round the building at each height, then crosses over the roof; the UGV is driven (a team
-// teleoperates it; here a scripted drive) through the ground floor's interior, where it works.
+// building top"), scripted from ground truth as a team's pilot would fly it: one UAV takes off
+// and loops round the building at each height (optionally crossing over the roof last); the UGV
+// is driven (a team teleoperates it; here a scripted route through the default arena's ground
+// floor) through the interior, where it works.
 // The robots' software is not in the loop: only their odometry listens.
 
 #include <memory>
