@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "brigade/io/octomap_io.hpp"
+#include "brigade/map/likelihood_grid.hpp"
 #include "brigade/map/prior_map_calibration.hpp"
+#include "brigade/map/voxel_grid.hpp"
 #include "brigade/testing/testing.hpp"
 
 namespace brigade {
@@ -49,6 +51,14 @@ TEST(MapBuild, AShortFlightWritesTheMapAndCalibrationsNearTheirKnownAnswers) {
   EXPECT_LT(cal.gps_to_map_xy.norm(), 0.6);
   EXPECT_LT(std::abs(cal.gps_to_map_yaw_rad), 0.05);
   EXPECT_NEAR(cal.compass_offset_rad, j["calibration"]["known_compass_offset_rad"].get<double>(), 0.01);
+  // The prior-map workflow: the planners and the localization's likelihood grid read DIR/map.bt
+  // as it is.
+  const auto grid = map::voxelGridFromOctomap(leaves);
+  const auto likelihood = map::LikelihoodGrid::build(grid, 0.1);
+  EXPECT_GT(likelihood.geometry().cellCount(), 0u);
+  std::string plan;
+  EXPECT_EQ(run("plan --map " + (dir / "prior/map.bt").string() + " --from -4,-12,2 --to 6,-9,3 --json", plan), 0) << plan;
+  EXPECT_NE(plan.find("\"found\": true"), std::string::npos) << plan;
   // Odometry over the first metres of both routes.
   EXPECT_LT(j["max_error_m"].get<double>(), 0.3);
   EXPECT_GT(j["map_points"].get<double>(), 10000);

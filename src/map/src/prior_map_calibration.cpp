@@ -27,53 +27,96 @@ void PriorMapCalibration::visit(ParamVisitor& v) {
   v.choice("source", source, "where these numbers come from", {"estimated", "truth"});
 }
 
+namespace {
+
+/// The mean of `r` over a window of `w` samples centred on each (clipped at the ends).
+std::vector<Eigen::Vector2d> movingMean(const std::vector<Eigen::Vector2d>& r, std::size_t w) {
+  const std::size_t n = r.size();
+  std::vector<Eigen::Vector2d> prefix(n + 1, Eigen::Vector2d::Zero());
+  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + r[i];
+  std::vector<Eigen::Vector2d> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t lo = i >= w / 2 ? i - w / 2 : 0, hi = std::min(n, i + w / 2 + 1);
+    out[i] = (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo);
+  }
+  return out;
+}
+
+struct Rigid2 {
+  Eigen::Rotation2Dd R{0.0};
+  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+};
+
+/// Least squares over the pairs in `use` (Procrustes in 2D).
+Rigid2 fitRigid(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to, const std::vector<char>& use) {
+  Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < use.size(); ++i)
+    if (use[i]) ca += from[i], cb += to[i], ++m;
+  Rigid2 out;
+  if (m < 2) return out;
+  ca /= static_cast<double>(m);
+  cb /= static_cast<double>(m);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < use.size(); ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector2d a = from[i] - ca, b = to[i] - cb;
+    sxx += a.dot(b);
+    sxy += a.x() * b.y() - a.y() * b.x();
+  }
+  out.R = Eigen::Rotation2Dd(std::atan2(sxy, sxx));
+  out.t = cb - out.R * ca;
+  return out;
+}
+
+}  // namespace
+
 GpsFrameFit fitGpsFrame(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to, double floor_m) {
   GpsFrameFit fit;
   const std::size_t n = std::min(from.size(), to.size());
   if (n < 2) return fit;
-  // A start a block of faulty fixes cannot capture: of transforms through two pairs a third of
-  // the flight apart (deterministic candidates), the one most pairs agree with within 3 m.
+  // Faults are slow (a drift) or sudden and lasting (a jump); noise is neither. So fixes are
+  // judged by their residual averaged over a window of neighbours in time, where noise averages
+  // out and a fault does not.
+  const std::size_t w = std::clamp<std::size_t>(n / 40, 1, 50);
+  auto smoothedResiduals = [&](const Rigid2& T) {
+    std::vector<Eigen::Vector2d> r(n);
+    for (std::size_t i = 0; i < n; ++i) r[i] = T.R * from[i] + T.t - to[i];
+    return movingMean(r, w);
+  };
+  // A start a block of faulty fixes cannot capture: of transforms through two windows' means a
+  // third of the flight apart (deterministic candidates), the one under which most fixes'
+  // smoothed residuals stay within 1 m.
   std::vector<char> use(n, 1);
   {
+    const auto mf = movingMean(from, w), mt = movingMean(to, w);
     std::size_t best_count = 0;
     const std::size_t step = std::max<std::size_t>(1, n / 60);
     for (std::size_t i = 0; i < n; i += step) {
       const std::size_t j = (i + n / 3) % n;
-      const Eigen::Vector2d df = from[j] - from[i], dt = to[j] - to[i];
+      const Eigen::Vector2d df = mf[j] - mf[i], dt = mt[j] - mt[i];
       if (df.norm() < 1.0 || dt.norm() < 1.0) continue;
-      const Eigen::Rotation2Dd R(std::atan2(dt.y(), dt.x()) - std::atan2(df.y(), df.x()));
-      const Eigen::Vector2d t = to[i] - R * from[i];
+      Rigid2 T;
+      T.R = Eigen::Rotation2Dd(std::atan2(dt.y(), dt.x()) - std::atan2(df.y(), df.x()));
+      T.t = mt[i] - T.R * mf[i];
+      const auto sr = smoothedResiduals(T);
       std::size_t count = 0;
-      for (std::size_t k = 0; k < n; ++k) count += (R * from[k] + t - to[k]).norm() < 3.0;
+      for (const auto& v : sr) count += v.norm() < 1.0;
       if (count > best_count) {
         best_count = count;
-        for (std::size_t k = 0; k < n; ++k) use[k] = (R * from[k] + t - to[k]).norm() < 3.0;
+        for (std::size_t k = 0; k < n; ++k) use[k] = sr[k].norm() < 1.0;
       }
     }
+    if (best_count < 2) std::fill(use.begin(), use.end(), 1);
   }
+  Rigid2 T;
   for (int iter = 0; iter < 20; ++iter) {
-    Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (use[i]) ca += from[i], cb += to[i], ++m;
-    if (m < 2) break;
-    ca /= static_cast<double>(m);
-    cb /= static_cast<double>(m);
-    double sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!use[i]) continue;
-      const Eigen::Vector2d a = from[i] - ca, b = to[i] - cb;
-      sxx += a.dot(b);
-      sxy += a.x() * b.y() - a.y() * b.x();
-    }
-    fit.yaw = std::atan2(sxy, sxx);
-    const Eigen::Rotation2Dd R(fit.yaw);
-    fit.translation = cb - R * ca;
-    std::vector<double> res(n);
-    for (std::size_t i = 0; i < n; ++i) res[i] = (R * from[i] + fit.translation - to[i]).norm();
+    T = fitRigid(from, to, use);
+    const auto sr = smoothedResiduals(T);
     std::vector<double> used;
     for (std::size_t i = 0; i < n; ++i)
-      if (use[i]) used.push_back(res[i]);
+      if (use[i]) used.push_back(sr[i].norm());
+    if (used.empty()) break;
     std::nth_element(used.begin(), used.begin() + static_cast<std::ptrdiff_t>(used.size() / 2), used.end());
     const double med = used[used.size() / 2];
     std::vector<double> dev;
@@ -81,21 +124,27 @@ GpsFrameFit fitGpsFrame(const std::vector<Eigen::Vector2d>& from, const std::vec
     std::nth_element(dev.begin(), dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2), dev.end());
     const double gate = std::max(floor_m, med + 3.0 * 1.4826 * dev[dev.size() / 2]);
     bool changed = false;
-    double sq = 0;
-    fit.inliers = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const char keep = res[i] <= gate;
+      const char keep = sr[i].norm() <= gate;
       changed |= keep != use[i];
       use[i] = keep;
-      if (keep) sq += res[i] * res[i], ++fit.inliers;
     }
-    fit.outliers = n - fit.inliers;
-    fit.rms_m = fit.inliers ? std::sqrt(sq / static_cast<double>(fit.inliers)) : 0;
     if (!changed) break;
   }
+  fit.yaw = T.R.angle();
+  fit.translation = T.t;
+  double sq = 0;
+  fit.inliers = 0;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i = 0; i < n; ++i)
-    if (use[i]) lo = lo.cwiseMin(to[i]), hi = hi.cwiseMax(to[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    sq += (T.R * from[i] + T.t - to[i]).squaredNorm();
+    ++fit.inliers;
+    lo = lo.cwiseMin(to[i]);
+    hi = hi.cwiseMax(to[i]);
+  }
+  fit.outliers = n - fit.inliers;
+  fit.rms_m = fit.inliers ? std::sqrt(sq / static_cast<double>(fit.inliers)) : 0;
   fit.span_m = fit.inliers ? (hi - lo).norm() : 0.0;
   return fit;
 }

@@ -66,6 +66,7 @@ TEST(VoxelGrid, ArenaMapExpandsToTheReadmeCellCount) {
 }  // namespace
 }  // namespace brigade::map
 
+#include "brigade/core/angles.hpp"
 #include "brigade/map/prior_map_calibration.hpp"
 
 namespace brigade::map {
@@ -99,6 +100,30 @@ TEST(GpsFrameFit, IgnoresTheDriftAndTheJump) {
   EXPECT_GT(fit.outliers, 100u);  // the jump's 100 fixes at least
   EXPECT_LT(fit.rms_m, 0.5);
   EXPECT_GT(fit.span_m, 30.0);
+}
+
+TEST(GpsFrameFit, IgnoresADriftOverHalfTheFlightInMetresOfNoise) {
+  // The default scenario's M210 fault during a 240 s mapping flight: 0.05 / -0.03 m/s from 120 s
+  // on (7 m by the end), in noise of about 1.5 m (the simulated GPS near the building).
+  std::vector<Eigen::Vector2d> enu, mapped;
+  std::uint32_t state = 99;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0;
+  };
+  auto normal = [&] { return std::sqrt(-2.0 * std::log(uniform() + 1e-12)) * std::cos(2 * kPi * uniform()); };
+  for (int k = 0; k < 1200; ++k) {
+    const double s = k * 0.2;
+    const Eigen::Vector2d map_xy = 18.0 * Eigen::Vector2d(std::cos(s / 7.2), std::sin(s / 7.2));
+    Eigen::Vector2d fix = map_xy + 1.5 * Eigen::Vector2d(normal(), normal());
+    if (s > 120) fix += (s - 120) * Eigen::Vector2d(0.05, -0.03);
+    enu.push_back(fix);
+    mapped.push_back(map_xy);
+  }
+  const GpsFrameFit fit = fitGpsFrame(enu, mapped);
+  EXPECT_LT(fit.translation.norm(), 0.3);
+  EXPECT_LT(std::abs(fit.yaw), 0.01);
+  EXPECT_GT(fit.outliers, 300u);
 }
 
 TEST(GpsFrameFit, APlainLeastSquaresFitIsPulledByTheSameFaults) {

@@ -36,10 +36,11 @@ struct PriorMapCalibration {
   void visit(ParamVisitor& v);
 };
 
-/// The GPS frame in the map frame from pairs (a fix in the datum's ENU, the robot's mapped
-/// position at the fix's time), robust to the faults the paper met (minutes of drift, a 15 m
-/// jump): refitted on the pairs within max(floor, median + 3 x 1.4826 MAD) of the last fit until
-/// the set settles.
+/// The GPS frame in the map frame from pairs in time order (a fix in the datum's ENU, the
+/// robot's mapped position at the fix's time), robust to the faults the paper met (minutes of
+/// drift, a 15 m jump): fixes are judged by their residual averaged over their neighbours in time
+/// (noise averages out, a fault does not), from a consensus start, then refitted on those within
+/// max(floor, median + 3 x 1.4826 MAD) until the set settles.
 struct GpsFrameFit {
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();
   double yaw = 0;
