@@ -23,6 +23,7 @@
 #include "brigade/io/trajectory_metrics.hpp"
 #include "brigade/map/map_builder.hpp"
 #include "brigade/map/prior_map_calibration.hpp"
+#include "brigade/map/voxel_key.hpp"
 #include "brigade/odometry/features.hpp"
 #include "brigade/robot/odometry_node.hpp"
 #include "brigade/robot/team_config.hpp"
@@ -52,13 +53,6 @@ struct Mapper {
   std::vector<comm::Subscription> subscriptions;
   std::size_t scans = 0, raw_scans = 0;
 };
-
-std::uint64_t voxelKey(const Eigen::Vector3f& p, float inverse) {
-  auto axis = [&](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inverse)) + (1 << 20)) & 0x1fffff;
-  };
-  return axis(p.x()) | (axis(p.y()) << 21) | (axis(p.z()) << 42);
-}
 
 io::Trajectory toTrajectory(const TimedPoses& p) {
   io::Trajectory t;
@@ -179,7 +173,7 @@ void addMapBuildCommand(CLI::App* map, Action& action) {
               pose = raw->truth.at(t0 + last) * true_mount;
             }
             const Eigen::Vector3f w = (pose * c.points[k].cast<double>()).cast<float>();
-            raw->truth_hits.try_emplace(voxelKey(w, 5.0f), w);
+            raw->truth_hits.try_emplace(map::voxelKey(w, 5.0f), w);
           }
         }));
         mappers.push_back(std::move(m));

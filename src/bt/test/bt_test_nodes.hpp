@@ -2,11 +2,13 @@
 // Scriptable leaves for the semantics tests: each instance reports its ticks and halts, and
 // returns what the test sets (after `running_ticks` ticks of RUNNING when asynchronous).
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 
 #include "brigade/bt/factory.hpp"
+#include "brigade/core/error.hpp"
 
 namespace brigade::bt::testing {
 
@@ -53,6 +55,16 @@ inline std::shared_ptr<std::map<std::string, LeafScript>> registerTestLeaves(Beh
       },
       {InputPort<std::string>("id")});
   return scripts;
+}
+
+/// The message of the brigade::Error `f` throws, or "no error".
+inline std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 inline std::string wrap(const std::string& body) {

@@ -15,16 +15,9 @@
 namespace brigade::bt {
 namespace {
 using testing::registerTestLeaves;
+using testing::errorOf;
 using testing::wrap;
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

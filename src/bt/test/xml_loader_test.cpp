@@ -11,16 +11,9 @@
 namespace brigade::bt {
 namespace {
 using testing::registerTestLeaves;
+using testing::errorOf;
 using testing::wrap;
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 TEST(XmlLoader, SubTreeRemappingAutoremapAndRootKeys) {
   BehaviorTreeFactory f;

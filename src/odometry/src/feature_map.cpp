@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "voxel_key.hpp"
+#include "brigade/map/voxel_key.hpp"
 
 namespace brigade::odometry {
 
@@ -13,7 +13,7 @@ FeatureMap::FeatureMap(double voxel_m, double radius_m, double rebuild_fraction)
 void FeatureMap::insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& centre) {
   bool added = false;
   for (const auto& p : points) {
-    if (occupied_.try_emplace(voxelKey(p, inverse_voxel_), 1u).second) {
+    if (occupied_.insert(map::voxelKey(p, inverse_voxel_)).second) {
       recent_points_.push_back(p);
       added = true;
     }
@@ -33,7 +33,7 @@ void FeatureMap::rebuild(const Eigen::Vector3f& centre) {
     if ((p - centre).squaredNorm() <= r2)
       all.push_back(p);
     else
-      occupied_.erase(voxelKey(p, inverse_voxel_));
+      occupied_.erase(map::voxelKey(p, inverse_voxel_));
   };
   for (const auto& p : main_.points()) keep(p);
   for (const auto& p : recent_points_) keep(p);

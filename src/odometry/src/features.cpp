@@ -8,7 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "voxel_key.hpp"
+#include "brigade/map/voxel_key.hpp"
 
 namespace brigade::odometry {
 
@@ -177,7 +177,7 @@ FeatureCloud voxelDownsample(const FeatureCloud& cloud, double voxel_m) {
   FeatureCloud out;
   const bool timed = cloud.time.size() == cloud.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto [it, inserted] = slot.try_emplace(voxelKey(cloud.points[i], inv), static_cast<std::uint32_t>(sum.size()));
+    const auto [it, inserted] = slot.try_emplace(map::voxelKey(cloud.points[i], inv), static_cast<std::uint32_t>(sum.size()));
     if (inserted) {
       sum.push_back(cloud.points[i]);
       time_sum.push_back(timed ? cloud.time[i] : 0.0);

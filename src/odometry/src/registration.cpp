@@ -49,10 +49,10 @@ NormalCloud withNormals(std::vector<Eigen::Vector3f> points, int k, double plana
   nc.usable.assign(pts.size(), 0);
   std::vector<std::uint32_t> idx(static_cast<std::size_t>(k));
   std::vector<float> d2(static_cast<std::size_t>(k));
+  std::vector<Eigen::Vector3f> near(static_cast<std::size_t>(k));
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const std::size_t n = nc.tree.nearest(pts[i], static_cast<std::size_t>(k), idx.data(), d2.data());
     if (n < 3) continue;
-    std::vector<Eigen::Vector3f> near(n);
     for (std::size_t j = 0; j < n; ++j) near[j] = pts[idx[j]];
     const Neighbourhood nh = principalAxes(near.data(), n);
     const double l0 = nh.eigenvalues(0), l1 = nh.eigenvalues(1);

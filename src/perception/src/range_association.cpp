@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "brigade/map/voxel_traversal.hpp"
+
 namespace brigade::perception {
 
 std::optional<Eigen::Vector2d> CameraModel::project(const Eigen::Vector3d& p) const {
@@ -102,38 +104,18 @@ std::optional<double> castRay(const map::VoxelGrid& grid, const Eigen::Vector3d&
     t1 = std::min(t1, tb);
   }
   if (t0 > t1) return std::nullopt;
-  const double res = g.resolution;
   const Eigen::Vector3d start = origin + dir * (t0 + 1e-9);
-  Eigen::Vector3i c = g.cellOf(start).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(g.size - Eigen::Vector3i::Ones());
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
-  for (int a = 0; a < 3; ++a) {
-    if (dir[a] > 0) {
-      step[a] = 1;
-      t_max[a] = t0 + ((g.origin[a] + (c[a] + 1) * res) - start[a]) / dir[a];
-      t_delta[a] = res / dir[a];
-    } else if (dir[a] < 0) {
-      step[a] = -1;
-      t_max[a] = t0 + ((g.origin[a] + c[a] * res) - start[a]) / dir[a];
-      t_delta[a] = -res / dir[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = std::numeric_limits<double>::infinity();
-      t_delta[a] = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3i first = g.cellOf(start).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(g.size - Eigen::Vector3i::Ones());
+  std::optional<double> hit;
+  map::traverseVoxels(g, origin, dir, t0 + 1e-9, first, [&](const Eigen::Vector3i& c, double t) {
+    if (t > t1 || !g.contains(c)) return false;
+    if (grid.occupied(c)) {
+      hit = t;
+      return false;
     }
-  }
-  double t = t0;
-  while (t <= t1) {
-    if (grid.occupied(c)) return t;
-    int a = 0;
-    if (t_max[1] < t_max[a]) a = 1;
-    if (t_max[2] < t_max[a]) a = 2;
-    t = t_max[a];
-    t_max[a] += t_delta[a];
-    c[a] += step[a];
-    if (c[a] < 0 || c[a] >= g.size[a]) return std::nullopt;
-  }
-  return std::nullopt;
+    return true;
+  });
+  return hit;
 }
 
 const char* toString(RangeSource s) {

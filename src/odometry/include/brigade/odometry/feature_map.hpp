@@ -6,7 +6,7 @@
 // rebuild per scan (A-LOAM's) is paid only when the map has grown.
 
 #include <cstdint>
-#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,7 +37,7 @@ class FeatureMap {
   float inverse_voxel_;
   double radius_;
   double rebuild_fraction_;
-  std::unordered_map<std::uint64_t, std::uint32_t> occupied_;  // voxel -> 1 (presence)
+  std::unordered_set<std::uint64_t> occupied_;  ///< voxels holding a point
   PointKdTree main_;
   PointKdTree recent_;
   std::vector<Eigen::Vector3f> recent_points_;
