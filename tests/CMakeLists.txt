@@ -70,9 +70,12 @@ brigade_cli_test(localize_not_a_scan EXIT 1 REQUIRES maps/amcl3d_indoor.bt
 brigade_cli_test(bench_localization_short EXIT 0 MATCH "\"lost_count\": 0,.*\"rmse_pos_m\": 0\\.[01][0-9]*,"
                  ARGS bench localization --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
                       --seconds 30 --json)
-brigade_cli_test(bench_localization_ugv_refused EXIT 1 MATCH "brigade: error: bench localization: 'siar' is a UGV"
+brigade_cli_test(bench_localization_ugv_short EXIT 0 MATCH "\"lost_count\": 0,.*\"rmse_pos_m\": 0\\.0[0-9]*,"
                  ARGS bench localization --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
-                      --robot siar --seconds 5)
+                      --robot siar --sensors lidar,yaw --seconds 20 --json)
+brigade_cli_test(bench_localization_loam_short EXIT 0 MATCH "\"lost_count\": 0,.*\"odometry\": \"loam\""
+                 ARGS bench localization --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
+                      --odometry loam --seconds 10 --json)
 brigade_cli_test(map_truth_default EXIT 0 MATCH "\"compass_offset_rad\": -0\\.03,.*\"occupied_cells\": [0-9]+"
                  ARGS map truth --scenario ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/default.yaml
                       --out ${CMAKE_CURRENT_BINARY_DIR}/map_truth_default --json)
@@ -136,7 +139,7 @@ endif()
 # brigade bt: the paper's missions validate; Nav2's trees load with their model; the docking
 # example is rejected as BT.CPP 4.10 rejects it; bad trees exit 1 naming file, line and node.
 set(MISSIONS ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/missions)
-foreach(robot m600 m210 siar)
+foreach(robot m600 m210 siar m210_2 m600_grand)
   brigade_cli_test(bt_validate_mission_${robot} EXIT 0 MATCH "valid: 5 trees" ARGS bt validate ${MISSIONS}/${robot}.xml)
 endforeach()
 brigade_cli_test(bt_validate_nav2_route_graph EXIT 0 REQUIRES bt/nav2/nav2_tree_nodes.xml MATCH "valid.: true"
@@ -178,3 +181,21 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_script.xml "<root BTCPP_format=\"4\">
 brigade_cli_test(bt_validate_bad_script EXIT 1 MATCH "bad_script.xml:4: <Script>: Expected operand" ARGS bt validate ${CMAKE_CURRENT_BINARY_DIR}/bad_script.xml)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_xml.xml "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Sequence>\n</BehaviorTree>\n")
 brigade_cli_test(bt_validate_bad_xml EXIT 1 MATCH "bad_xml.xml:[0-9]+: Error parsing the XML" ARGS bt validate ${CMAKE_CURRENT_BINARY_DIR}/bad_xml.xml)
+
+# brigade trial refuses bad input before any simulation, naming the file and what is wrong.
+set(TD ${CMAKE_CURRENT_SOURCE_DIR}/data/trial)
+brigade_cli_test(trial_missing_mission EXIT 1 MATCH "missing_mission.team.yaml: robot 'm600': mission file .*no_such_mission.xml does not exist"
+                 ARGS trial --scenario ${S}/trial1.yaml --team ${TD}/missing_mission.team.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/trial_bad)
+brigade_cli_test(trial_shared_landing_zone EXIT 1 MATCH "shared_landing_zone.team.yaml: robots 'm600' and 'siar' share a landing zone"
+                 ARGS trial --scenario ${S}/trial1.yaml --team ${TD}/shared_landing_zone.team.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/trial_bad)
+brigade_cli_test(trial_unknown_profile EXIT 1 MATCH "m700.yaml"
+                 ARGS trial --scenario ${TD}/unknown_profile.yaml --team ${S}/trial1.team.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/trial_bad)
+brigade_test(trial_test SOURCES trial_test.cpp DEPS nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET trial_test)
+  target_compile_definitions(trial_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BRIGADE_PROGRAM="$<TARGET_FILE:brigade>")
+  add_dependencies(trial_test brigade)
+endif()
+brigade_test(readiness_test SOURCES readiness_test.cpp DEPS brigade::sim brigade::robot LABELS integration)
+if(TARGET readiness_test)
+  target_compile_definitions(readiness_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

@@ -24,13 +24,7 @@ const std::filesystem::path kSource = BRIGADE_SOURCE_DIR;
 /// Runs the program; returns its exit code and fills `out` with its stdout (and its stderr when
 /// `with_stderr`).
 int run(const std::string& args, std::string& out, bool with_stderr = false) {
-  const std::string cmd = std::string(BRIGADE_PROGRAM) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  char buffer[4096];
-  out.clear();
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe.get())) out.append(buffer, n);
-  const int status = pclose(pipe.release());
-  return WEXITSTATUS(status);
+  return testing::runCommand(std::string(BRIGADE_PROGRAM) + " " + args, out, with_stderr);
 }
 
 TEST(MapBuild, AShortFlightWritesTheMapAndCalibrationsNearTheirKnownAnswers) {

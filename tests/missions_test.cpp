@@ -103,6 +103,7 @@ struct Team : ::testing::Test {
     cb.on_result = [&](comm::GoalState s, const std::optional<msgs::MissionResult>&) { final_state = s; };
     msgs::MissionGoal g;
     g.tree_file = (kMissions / mission).string();
+    g.inputs = {{"home", "-4;-12;4"}, {"landing_zone", "-4;-12;0"}};  // from the team file
     client.sendGoal(g, cb);
     net.runFor(milliseconds(1000));
     EXPECT_TRUE(journal.entries.empty());  // waiting for the station's go

@@ -22,6 +22,8 @@ void addRegisterCommand(CLI::App& app, Action& action);
 void addMapBuildCommand(CLI::App* map, Action& action);
 void addLocalizeCommand(CLI::App& app, Action& action);
 void addFireCommand(CLI::App& app, Action& action);
+/// `brigade trial` and `brigade eval-trials`.
+void addTrialCommand(CLI::App& app, Action& action);
 
 /// Prints `j` to stdout, indented, with a final newline.
 void printJson(const nlohmann::json& j);

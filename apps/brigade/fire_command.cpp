@@ -10,7 +10,11 @@
 
 namespace brigade::app {
 
+/// `brigade bench fire` (fire_bench_command.cpp), under `bench`.
+void addFireBenchCommand(CLI::App& app, Action& action);
+
 void addFireCommand(CLI::App& app, Action& action) {
+  addFireBenchCommand(app, action);
   auto* fire = app.add_subcommand("fire", "Fire perception on thermal images");
   fire->require_subcommand(1);
   auto* detect = fire->add_subcommand("detect", "Segment the fire blobs of one radiometric TIFF (deg C)");

@@ -1,4 +1,9 @@
 // brigade localize: one scan against a prior map with the Monte Carlo filter's own weighting.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -12,10 +17,13 @@
 #include "brigade/io/pose_array_scan.hpp"
 #include "brigade/core/geodesy.hpp"
 #include "brigade/localization/scan_localization.hpp"
-#include "brigade/sim/lidar.hpp"
+#include "brigade/robot/localization_node.hpp"
+#include "brigade/robot/odometry_node.hpp"
+#include "brigade/robot/team_config.hpp"
+#include "brigade/sim/mapping_pilot.hpp"
 #include "brigade/sim/prior_map_export.hpp"
-#include "brigade/sim/ray_caster.hpp"
-#include "brigade/sim/sensor_models.hpp"
+#include "brigade/sim/simulated_odometry.hpp"
+#include "brigade/sim/simulation.hpp"
 #include "commands.hpp"
 #include "number_list.hpp"
 
@@ -31,10 +39,11 @@ msgs::PointCloud readScan(const std::string& path) {
 }
 
 
-// brigade bench localization: the filter on a simulated UAV flight around the building, with the
-// simulator's LIDAR (ray cast, OS1 model, skewed by the motion), IMU compass, altimeter and GPS
-// models and their faults, against the truth export of the prior map. Evaluation code: it uses
-// ground truth to fly, to deskew the scans (a stand-in for the odometry's deskew) and to score.
+// brigade bench localization: the robot's own Bus nodes (LOAM's OdometryNode or the simulator's
+// SimulatedOdometry, and the MCL LocalizationNode, from its onboard file) in the simulator with
+// its full sensor models (the OS1 sweep ray cast and skewed by the motion, compass, altimeter,
+// GPS with the chosen fault), on the `map truth` prior map. Evaluation code: the pilots fly from
+// ground truth, and the poses are scored against it.
 struct BenchOptions {
   std::string scenario;
   std::uint64_t seed = 1;
@@ -43,11 +52,13 @@ struct BenchOptions {
   int particles = 1000;
   std::string gps_fault = "none", gating = "on", baseline = "brigade", odometry = "simulated";
   double seconds = 0;
+  std::string filter_params, trace;
   bool json = false;
 };
 
-// An ellipse around the building (the union of the solids named tower* and annex*), 5 m off
-// its corners' bounding box, at 2 to 15 m, 2 m/s, the heading along the path swinging +-0.3 rad.
+// An ellipse around the building (the union of the solids named tower* and annex*), through the
+// corners of its footprint grown by 3 m, 2 m/s, at 2 to 15 m, the heading along the path
+// swinging +-0.3 rad.
 struct Loop {
   Eigen::Vector2d centre, radius;
   double period_s = 0;
@@ -55,7 +66,7 @@ struct Loop {
     const double th = 2 * kPi * t / period_s;
     const double x = centre.x() + radius.x() * std::cos(th), y = centre.y() + radius.y() * std::sin(th);
     const double heading = std::atan2(radius.y() * std::cos(th), -radius.x() * std::sin(th));
-    const double z = 8.5 + 6.5 * std::sin(2 * kPi * t / 70.0);
+    const double z = 8.5 - 6.5 * std::cos(2 * kPi * t / 70.0);
     return makePose(x, y, z, 0, 0, heading + 0.3 * std::sin(t / 5.0));
   }
 };
@@ -77,6 +88,65 @@ Loop loopAround(const sim::World& world) {
   return l;
 }
 
+// The UAV's pilot for the bench: take off, fly to the loop's start, then follow the loop (its
+// time starts there) with the path's velocity ahead plus a pull onto it, at 10 Hz from truth.
+class LoopPilot {
+ public:
+  LoopPilot(sim::Simulation& sim, comm::InProcessNetwork& network, std::size_t robot, std::string name, Loop loop)
+      : sim_(&sim), network_(&network), robot_(robot), name_(std::move(name)), loop_(loop), bus_(network, name_) {}
+  void start() {
+    const Duration period = std::chrono::milliseconds(100);
+    comm::scheduleEvery(*network_, name_, network_->now() + period, period, [this] { control(); });
+  }
+  double loopStart() const { return loop_start_; }
+
+ private:
+  void control() {
+    const auto truth = sim_->truth(robot_);
+    const double now = network_->now().seconds();
+    if (truth.crashed) return;
+    if (phase_ == 0) {
+      bus_.publish(name_ + "/flight_mode", msgs::FlightModeCommand{{network_->now(), ""}, msgs::FlightModeCommand::Action::TakeOff});
+      phase_ = 1;
+      return;
+    }
+    if (phase_ == 1 && (!truth.airborne || truth.pose.translation().z() < 1.0)) return;
+    Pose3 target = loop_.at(0);
+    Eigen::Vector3d ahead = Eigen::Vector3d::Zero();
+    double yaw_rate = 0;
+    if (phase_ == 1) {
+      phase_ = 2;
+    }
+    if (phase_ == 2 && (truth.pose.translation() - target.translation()).norm() < 0.5 &&
+        std::abs(angleDifference(yawOf(target), yawOf(truth.pose))) < 0.1) {
+      phase_ = 3;
+      loop_start_ = now;
+    }
+    if (phase_ == 3) {
+      const double t = now - loop_start_;
+      target = loop_.at(t);
+      constexpr double h = 0.05;
+      ahead = (loop_.at(t + h).translation() - loop_.at(t - h).translation()) / (2 * h);
+      yaw_rate = angleDifference(yawOf(loop_.at(t + h)), yawOf(loop_.at(t - h))) / (2 * h);
+    }
+    msgs::VelocityCommand cmd;
+    cmd.header = {network_->now(), "map"};
+    Eigen::Vector3d v = ahead + 0.8 * (target.translation() - truth.pose.translation());
+    if (phase_ == 2 && v.norm() > 2.0) v *= 2.0 / v.norm();
+    cmd.linear = v;
+    cmd.yaw_rate = std::clamp(yaw_rate + 1.5 * angleDifference(yawOf(target), yawOf(truth.pose)), -0.8, 0.8);
+    bus_.publish(name_ + "/cmd_vel", cmd);
+  }
+  sim::Simulation* sim_;
+  comm::InProcessNetwork* network_;
+  std::size_t robot_;
+  std::string name_;
+  Loop loop_;
+  comm::Bus bus_;
+  int phase_ = 0;  ///< 0 landed, 1 taking off, 2 to the loop's start, 3 on the loop
+  double loop_start_ = 0;
+};
+
 std::vector<sim::GpsFault> faultsFor(const std::string& kind) {
   auto make = [](std::string k, double a, double b, Eigen::Vector3d v) {
     sim::GpsFault f;
@@ -95,7 +165,6 @@ std::vector<sim::GpsFault> faultsFor(const std::string& kind) {
 }
 
 int runLocalizationBench(const BenchOptions& o) {
-  if (o.odometry != "simulated") throw Error("bench localization: --odometry loam needs the LOAM node (not yet)");
   auto has = [&](const char* s) { return ("," + o.sensors + ",").find(std::string(",") + s + ",") != std::string::npos; };
   for (std::stringstream in(o.sensors); in.good();) {
     std::string f;
@@ -103,113 +172,149 @@ int runLocalizationBench(const BenchOptions& o) {
     if (f != "lidar" && f != "alt" && f != "yaw" && f != "gps") throw Error(fmt::format("--sensors: unknown sensor '{}' (lidar, alt, yaw, gps)", f));
   }
   if (!has("lidar")) throw Error("--sensors: the filter needs the lidar");
-  const auto scenario = sim::loadScenario(o.scenario, o.seed);
-  const sim::RobotSpec* robot = nullptr;
-  for (const auto& r : scenario.spec.robots) if (r.name == o.robot) robot = &r;
-  if (!robot) throw Error(fmt::format("{}: no robot '{}'", o.scenario, o.robot));
-  if (robot->loaded.kind != "uav") throw Error(fmt::format("bench localization: '{}' is a UGV; the UGV drive is not there yet", o.robot));
-  const auto& prof = robot->loaded;
+  auto scenario = sim::loadScenario(o.scenario, o.seed);
+  // Only the robot under test flies (the others' sensors would cost time and change nothing).
+  auto& robots = scenario.spec.robots;
+  robots.erase(std::remove_if(robots.begin(), robots.end(), [&](const sim::RobotSpec& r) { return r.name != o.robot; }), robots.end());
+  if (robots.empty()) throw Error(fmt::format("{}: no robot '{}'", o.scenario, o.robot));
+  sim::RobotSpec& spec = robots.front();
+  spec.loaded.thermal_cameras.clear();
+  const bool uav = spec.loaded.kind == "uav";
+  if (o.gps_fault != "scenario") {
+    spec.gps_faults = faultsFor(o.gps_fault);
+    spec.loaded.gps.faults.clear();
+  }
+  double last_fault = 0;
+  for (const auto* faults : {&spec.gps_faults, &spec.loaded.gps.faults})
+    for (const auto& f : *faults) last_fault = std::max(last_fault, f.end_s);
+  const double seconds = o.seconds > 0 ? o.seconds : std::max(300.0, uav && has("gps") ? last_fault + 60.0 : 0.0);
+
+  // What the robot was told: its onboard file and surveyed start from the team file.
+  const auto team_file = robot::teamFileFor(o.scenario);
+  if (!std::filesystem::exists(team_file)) throw FileError(team_file, "bench localization needs the scenario's team file");
+  const auto team = robot::loadTeamConfig(team_file);
+  const robot::TeamRobot* tr = team.find(o.robot);
+  if (!tr) throw FileError(team_file, fmt::format("has no robot '{}'", o.robot));
+  auto onboard = robot::loadOnboardConfig(team.onboardPath(*tr));
+  onboard.odometry_source = o.odometry;
+  if (!o.filter_params.empty()) onboard.localization = loadParams<localization::LocalizerParams>(o.filter_params);
+  auto& lp = onboard.localization;
+  lp.particles = o.particles;
+  lp.baseline = o.baseline;
+  lp.threads = 1;
+  lp.gps.gating = o.gating == "on";
+  lp.use_altimeter = has("alt");
+  lp.use_compass = has("yaw");
+  lp.use_gps = has("gps");
   const bool mcl3d = o.baseline == "mcl3d";
+  const GeoPoint datum{team.datum.at(0), team.datum.at(1), team.datum.at(2)};
+
   const auto grid = sim::priorMapGrid(scenario.world, 0.2);
   const auto calibration = sim::truthCalibration(scenario);
-  localization::LocalizerParams p;
-  p.particles = o.particles;
-  p.baseline = o.baseline;
-  p.threads = 1;
-  p.gps.gating = o.gating == "on";
-  const auto lk = map::LikelihoodGrid::build(grid, p.sigma_m, mcl3d ? map::LikelihoodModel::Mcl3dSquaredTwice : map::LikelihoodModel::Gaussian);
-  sim::RayCaster caster(scenario.world.mesh);
-  sim::LidarModel lidar(prof.lidar);
-  const auto stream = RandomStream(o.seed).child("bench_localization");
-  sim::ImuModel imu(prof.imu, stream.child("imu"));
-  sim::AltimeterModel altimeter(prof.altimeter, stream.child("altimeter"));
-  sim::GpsParams gp = prof.gps;
-  if (o.gps_fault != "scenario") gp.faults = faultsFor(o.gps_fault);
-  else gp.faults.insert(gp.faults.end(), robot->gps_faults.begin(), robot->gps_faults.end());
-  const auto& go = scenario.spec.geo_origin;
-  const GeoPoint origin{go[0], go[1], go[2]};
-  sim::GpsModel gps(gp, origin, stream.child("gps"));
-  const LocalTangentPlane plane(origin);
-  double last_fault = 0;
-  for (const auto& f : gp.faults) last_fault = std::max(last_fault, f.end_s);
-  const double seconds = o.seconds > 0 ? o.seconds : std::max(300.0, last_fault + 60.0);
+  const std::string cache_dir =
+#ifdef BRIGADE_CACHE_DIR
+      BRIGADE_CACHE_DIR;
+#else
+      "";
+#endif
+  const auto lk = map::LikelihoodGrid::loadOrBuild(grid, lp.sigma_m, cache_dir, nullptr,
+                                                   mcl3d ? map::LikelihoodModel::Mcl3dSquaredTwice : map::LikelihoodModel::Gaussian);
   const Loop loop = loopAround(scenario.world);
-  const Eigen::Vector3d lidar_offset = prof.lidar_offset;
+  const Pose3 start = tr->startPose();
+  const auto stream = RandomStream(o.seed).child("bench_localization");
 
-  localization::Localizer loc(grid, lk, p, stream.child("filter"));
-  const Pose3 start = loop.at(0);
-  loc.initialize({start.translation().x(), start.translation().y(), start.translation().z(), yawOf(start)}, {0.1, 0.1, 0.1, 0.02});
-  // Simulated odometry, LOAM-like: 1 % scale error and 0.2 deg of yaw drift per metre.
-  Pose3 odom = start, previous = start;
-  double sum_pos2 = 0, sum_yaw2 = 0, max_err = 0, update_ms = 0;
-  int samples = 0, updates = 0, lost = 0, gps_used = 0, gps_rejected = 0;
-  const double dt = lidar.sweepSeconds();
-  for (std::uint64_t k = 0; k * dt < seconds; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const Pose3 truth = loop.at(t);
-    const Pose3 inc = yawOnly(previous).inverse() * yawOnly(truth);
-    const double dist = inc.translation().norm();
-    odom = odom * makePose(1.01 * inc.translation().x(), 1.01 * inc.translation().y(), inc.translation().z(), 0, 0,
-                           yawOf(inc) + 0.0035 * dist);
-    previous = truth;
-    const auto sensor_at = [&](double s) -> Pose3 { return loop.at(t + s) * Eigen::Translation3d(lidar_offset); };
-    const auto raw = lidar.scan(caster, sensor_at, Time::fromSeconds(t), stream.child("lidar").child(k), "lidar");
-    msgs::PointCloud body;
-    body.header.frame_id = "base_link";
-    body.points.reserve(raw.size());
-    const Pose3 to_body = truth.inverse();
-    for (std::size_t i = 0; i < raw.size(); ++i) {
-      const Pose3 sensor = sensor_at(raw.hasTime() ? raw.time[i] : 0.0);
-      body.points.push_back((to_body * (sensor * raw.points[i].cast<double>())).cast<float>());
+  Stopwatch wall;
+  comm::InProcessNetwork network(1);
+  sim::Simulation simulation(std::move(scenario), network);
+  std::unique_ptr<LoopPilot> loop_pilot;
+  std::unique_ptr<sim::MappingPilots> drive;
+  if (uav) {
+    loop_pilot = std::make_unique<LoopPilot>(simulation, network, 0, o.robot, loop);
+  } else {
+    sim::MappingFlightParams route;  // its UGV route through the ground floor's interior
+    drive = std::make_unique<sim::MappingPilots>(simulation, network, route);
+  }
+  comm::Bus bus(network, o.robot);
+  std::unique_ptr<robot::OdometryNode> loam;
+  std::unique_ptr<sim::SimulatedOdometry> simulated;
+  if (o.odometry == "loam") loam = std::make_unique<robot::OdometryNode>(bus, o.robot, onboard, start, stream.child("odometry_compute"));
+  else simulated = std::make_unique<sim::SimulatedOdometry>(simulation, network, o.robot, sim::SimulatedOdometryParams{}, stream.child("odometry"));
+  robot::LocalizationNode node(bus, o.robot, onboard, grid, lk, calibration, datum, start, stream.child("filter"),
+                               stream.child("filter_compute"));
+  std::vector<msgs::Pose> poses;
+  std::vector<std::pair<double, Pose3>> truth;
+  std::vector<msgs::Odometry> odometry;
+  auto s1 = bus.subscribe<msgs::Pose>(o.robot + "/pose", [&](const msgs::Pose& m) { poses.push_back(m); });
+  auto s2 = bus.subscribe<msgs::Odometry>("/sim/" + o.robot + "/ground_truth", [&](const msgs::Odometry& m) {
+    if (truth.empty() || m.header.stamp.seconds() - truth.back().first >= 0.0099) truth.emplace_back(m.header.stamp.seconds(), m.pose);
+  });
+  auto s3 = bus.subscribe<msgs::Odometry>(o.robot + "/odom", [&](const msgs::Odometry& m) { odometry.push_back(m); });
+  simulation.start();
+  if (loop_pilot) loop_pilot->start();
+  if (drive) drive->start();
+  const bool progress = !o.json && isatty(2);
+  for (double t = 10; t < seconds + 10; t += 10) {
+    network.runUntil(Time::fromSeconds(std::min(t, seconds)));
+    if (progress) std::cerr << fmt::format("\r{:.0f} / {:.0f} s simulated, {} poses  ", std::min(t, seconds), seconds, poses.size()) << std::flush;
+  }
+  if (progress) std::cerr << "\n";
+  const double wall_s = wall.milliseconds() / 1000.0;
+
+  // Each pose against the truth at its stamp (the truth at the physics rate, thinned to 100 Hz).
+  auto truthAt = [&](double t) -> const Pose3& {
+    auto it = std::lower_bound(truth.begin(), truth.end(), t, [](const auto& a, double v) { return a.first < v; });
+    if (it == truth.end()) return truth.back().second;
+    if (it != truth.begin() && t - std::prev(it)->first < it->first - t) --it;
+    return it->second;
+  };
+  if (poses.empty() || truth.empty()) throw Error("bench localization: the filter published no pose");
+  double sum_pos2 = 0, sum_yaw2 = 0, max_err = 0, max_err_at = 0;
+  int lost_poses = 0;
+  std::ofstream trace;
+  if (!o.trace.empty()) {
+    trace.open(o.trace);
+    if (!trace) throw FileError(o.trace, "cannot be written");
+    trace << "t,ex,ey,ez,eyaw,health,x,y,z\n";
+  }
+  for (const auto& p : poses) {
+    const Pose3& tp = truthAt(p.header.stamp.seconds());
+    const double pos_err = (p.pose.translation() - tp.translation()).norm();
+    const double yaw_err = angleDifference(yawOf(p.pose), yawOf(tp));
+    if (trace.is_open()) {
+      const Eigen::Vector3d e = p.pose.translation() - tp.translation();
+      trace << fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{},{:.3f},{:.3f},{:.3f}\n", p.header.stamp.seconds(), e.x(), e.y(), e.z(), yaw_err,
+                           static_cast<int>(p.health), tp.translation().x(), tp.translation().y(), tp.translation().z());
     }
-    if (body.empty()) continue;
-    localization::StepInput in;
-    in.odom = odom;
-    in.scan = &body;
-    in.time_s = t;
-    if (has("yaw")) {
-      const auto m = imu.measure(truth, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Time::fromSeconds(t), k);
-      in.compass_yaw = wrapAngle(yawOf(m.orientation.toRotationMatrix()) + calibration.compass_offset_rad);
-    }
-    if (has("alt")) {
-      if (const auto a = altimeter.measure(caster, truth.translation(), Time::fromSeconds(t), k)) in.altitude_m = a->height_m;
-    }
-    if (has("gps") && k % 2 == 0) {
-      const auto fix = gps.measure(caster, truth.translation(), Time::fromSeconds(t), k / 2);
-      if (fix.status != msgs::GpsFix::Status::NoFix) {
-        in.gps_xy = calibration.gpsToMap(plane.toEnu({fix.latitude_deg, fix.longitude_deg, fix.altitude_m}).head<2>());
-        in.gps_sigma_m = std::sqrt(std::max(fix.position_covariance(0, 0), 1e-4));
-      }
-    }
-    Stopwatch watch;
-    const auto r = loc.step(in);
-    const double ms = watch.milliseconds();
-    if (r.updated) update_ms += ms, ++updates;
-    lost += r.relocalized;
-    gps_used += r.gps_used;
-    gps_rejected += r.gps_rejected;
-    const auto e = loc.estimate();
-    const double pos_err = (e.pose.position() - truth.translation()).norm();
-    const double yaw_err = angleDifference(e.pose.yaw, yawOf(truth));
     sum_pos2 += pos_err * pos_err;
     sum_yaw2 += yaw_err * yaw_err;
-    max_err = std::max(max_err, pos_err);
-    ++samples;
+    if (pos_err > max_err) max_err = pos_err, max_err_at = p.header.stamp.seconds();
+    lost_poses += p.health == msgs::LocalizationHealth::Lost;
   }
-  if (samples == 0 || updates == 0) throw Error("bench localization: no scan was processed");
+  const double n = static_cast<double>(poses.size());
+  double odom_err = 0, travelled = 0;
+  if (!odometry.empty()) odom_err = (odometry.back().pose.translation() - truthAt(odometry.back().header.stamp.seconds()).translation()).norm();
+  for (std::size_t i = 1; i < truth.size(); ++i) travelled += (truth[i].second.translation() - truth[i - 1].second.translation()).norm();
+  const auto& st = node.statistics();
   const nlohmann::json j = {{"scenario", o.scenario}, {"robot", o.robot}, {"sensors", o.sensors},
                             {"particles", o.particles}, {"gps_fault", o.gps_fault}, {"gps_gating", o.gating},
                             {"baseline", o.baseline}, {"odometry", o.odometry}, {"seconds", seconds},
-                            {"rmse_pos_m", std::sqrt(sum_pos2 / samples)}, {"rmse_yaw_rad", std::sqrt(sum_yaw2 / samples)},
-                            {"max_pos_err_m", max_err}, {"ms_per_update_mean", update_ms / updates},
-                            {"updates", updates}, {"lost_count", lost}, {"gps_used", gps_used},
-                            {"gps_rejected", gps_rejected}};
+                            {"rmse_pos_m", std::sqrt(sum_pos2 / n)}, {"rmse_yaw_rad", std::sqrt(sum_yaw2 / n)},
+                            {"max_pos_err_m", max_err}, {"max_pos_err_at_s", max_err_at},
+                            {"ms_per_update_mean", st.updates ? st.update_ms / static_cast<double>(st.updates) : 0.0},
+                            {"deskew_ms_per_scan", st.steps ? st.deskew_ms / static_cast<double>(st.steps) : 0.0},
+                            {"updates", st.updates}, {"lost_count", st.relocalizations}, {"lost_poses", lost_poses},
+                            {"gps_used", st.gps_used}, {"gps_rejected", st.gps_rejected},
+                            {"scans_dropped", st.scans_dropped}, {"travelled_m", travelled},
+                            {"odometry_final_error_m", odom_err},
+                            {"loam_ms_per_scan", loam && loam->statistics().scans ? loam->statistics().total_ms / static_cast<double>(loam->statistics().scans) : 0.0},
+                            {"loam_unreliable_scans", loam ? loam->statistics().unreliable : 0},
+                            {"collisions", simulation.statistics().collisions.size()}, {"wall_s", wall_s}};
   if (o.json) {
     printJson(j);
   } else {
-    std::cout << fmt::format("{} {} [{}]: rmse {:.3f} m / {:.4f} rad, max {:.3f} m, {:.2f} ms/update, {} updates, lost {}\n",
-                             o.robot, o.gps_fault, o.sensors, j["rmse_pos_m"].get<double>(), j["rmse_yaw_rad"].get<double>(),
-                             max_err, update_ms / updates, updates, lost);
+    std::cout << fmt::format("{} {} [{}] {}: rmse {:.3f} m / {:.4f} rad, max {:.3f} m, {:.2f} ms/update, {} updates, lost {}\n",
+                             o.robot, o.gps_fault, o.sensors, o.odometry, j["rmse_pos_m"].get<double>(), j["rmse_yaw_rad"].get<double>(),
+                             max_err, j["ms_per_update_mean"].get<double>(), st.updates, st.relocalizations);
   }
   return 0;
 }
@@ -217,19 +322,21 @@ int runLocalizationBench(const BenchOptions& o) {
 void addBenchLocalization(CLI::App& app, Action& action) {
   // `brigade bench` is registered before this file's commands (main.cpp).
   CLI::App* bench = app.get_subcommand("bench");
-  auto* cmd = bench->add_subcommand("localization", "Monte Carlo localization on a simulated UAV flight around the building");
+  auto* cmd = bench->add_subcommand("localization", "The robot's odometry and MCL nodes in the simulator, scored against the truth");
   auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--scenario", o->scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seed", o->seed, "seed")->capture_default_str();
-  cmd->add_option("--robot", o->robot, "a UAV of the scenario")->capture_default_str();
+  cmd->add_option("--robot", o->robot, "the robot: a UAV (loop round the building) or the UGV (drive through the ground floor)")->capture_default_str();
   cmd->add_option("--sensors", o->sensors, "comma-separated: lidar, alt, yaw, gps")->capture_default_str();
   cmd->add_option("--particles", o->particles, "particles")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--gps-fault", o->gps_fault, "GPS fault replacing the scenario's (scenario: keep them)")
       ->check(CLI::IsMember({"none", "paper", "jump", "slow-drift", "dropout", "scenario"}))->capture_default_str();
   cmd->add_option("--gps-gating", o->gating, "on or off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   cmd->add_option("--baseline", o->baseline, "brigade or mcl3d")->check(CLI::IsMember({"brigade", "mcl3d"}))->capture_default_str();
-  cmd->add_option("--odometry", o->odometry, "simulated (loam: not yet)")->check(CLI::IsMember({"simulated", "loam"}))->capture_default_str();
-  cmd->add_option("--seconds", o->seconds, "flight length (default: 300 s, or 60 s past the last GPS fault)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--odometry", o->odometry, "loam (the LOAM node) or simulated (the simulator's stand-in)")->check(CLI::IsMember({"simulated", "loam"}))->capture_default_str();
+  cmd->add_option("--seconds", o->seconds, "run length (default: 300 s, or 60 s past the last GPS fault)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--filter-params", o->filter_params, "YAML of the filter's parameters replacing the onboard file's")->check(CLI::ExistingFile);
+  cmd->add_option("--trace", o->trace, "CSV of each pose's error against the truth");
   cmd->add_flag("--json", o->json, "print the result as JSON");
   cmd->callback([o, &action] { action = [o] { return runLocalizationBench(*o); }; });
 }

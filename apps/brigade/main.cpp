@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   brigade::app::addRegisterCommand(app, action);
   brigade::app::addLocalizeCommand(app, action);
   brigade::app::addFireCommand(app, action);
+  brigade::app::addTrialCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

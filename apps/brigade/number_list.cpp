@@ -29,4 +29,18 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
   return v;
 }
 
+std::pair<std::uint64_t, std::uint64_t> parseSeedRange(const std::string& text, const std::string& option) {
+  const auto dots = text.find("..");
+  auto number = [&](const std::string& s) -> std::uint64_t {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+      throw Error(fmt::format("{}: '{}' is not a seed range A..B of non-negative integers", option, text));
+    return std::stoull(s);
+  };
+  const std::uint64_t a = number(text.substr(0, dots));
+  const std::uint64_t b = dots == std::string::npos ? a : number(text.substr(dots + 2));
+  if (b < a) throw Error(fmt::format("{}: '{}' ends before it starts", option, text));
+  if (b - a >= 10000) throw Error(fmt::format("{}: '{}' has more than 10000 seeds", option, text));
+  return {a, b};
+}
+
 }  // namespace brigade::app

@@ -50,3 +50,17 @@ robots:
     profile: robots/siar.yaml
     start: [-7.2, -8.0, 0.0]
     yaw: 1.5708
+# Hot things that are not fires (thermal cameras only: not scored, not in the prior map): the
+# parked vehicle's sun-heated roof and a glint that moves over it as the viewer moves (a curved
+# roof), a metal sheet, glints on the generator's and the annex AC unit's tops (bright only near
+# the sun's mirror direction), the generator's exhaust and a service vehicle's exhaust driving
+# slowly along the south side of the field. docs/sim.md describes them.
+sun: {azimuth_deg: 135.0, elevation_deg: 45.0}
+hot_objects:
+  - {name: vehicle_roof, kind: hot_plate, position: [14.25, -11.1, 1.51], normal: [0, 0, 1], width_m: 4.0, height_m: 1.6, celsius: 80.0}
+  - {name: metal_sheet, kind: hot_plate, position: [-20.0, -2.0, 0.02], normal: [0, 0, 1], width_m: 2.0, height_m: 1.2, celsius: 82.0}
+  - {name: generator_glint, kind: glint, position: [15.0, -5.5, 1.41], normal: [0, 0, 1], width_m: 1.8, height_m: 0.8, celsius: 180.0, glint_half_angle_deg: 4.0}
+  - {name: vehicle_roof_glint, kind: glint, position: [14.25, -11.1, 1.51], normal: [0, 0, 1], width_m: 4.0, height_m: 1.6, curvature_radius_m: 2.5, radius_m: 0.08, celsius: 200.0}
+  - {name: ac_unit_glint, kind: glint, position: [-7.25, 7.75, 4.31], normal: [0, 0, 1], width_m: 1.3, height_m: 1.3, celsius: 160.0, glint_half_angle_deg: 4.0}
+  - {name: generator_exhaust, kind: exhaust, position: [16.15, -5.5, 1.2], radius_m: 0.06, celsius: 300.0}
+  - {name: vehicle_exhaust, kind: exhaust, position: [8.0, -15.5, 0.4], path_to: [24.0, -15.5, 0.4], speed_m_s: 0.5, radius_m: 0.06, celsius: 350.0}

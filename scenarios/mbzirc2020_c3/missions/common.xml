@@ -23,8 +23,8 @@
     <Sequence name="facade">
       <Script code="fd_found := false"/>
       <Parallel name="sweep_and_detect" success_count="1" failure_count="2">
-        <FollowPath waypoints="{facade_path}"/>
-        <FireDetection3D duration="{detection_time}" kind="facade" found="{fd_found}" fire_position="{fire}"/>
+        <FollowPath waypoints="{facade_path}" yaw="{facing}" speed="{sweep_speed}"/>
+        <FireDetection3D duration="{detection_time}" kind="facade" near="{facade_path}" within="4.0" found="{fd_found}" fire_position="{fire}"/>
       </Parallel>
       <CheckBool value="{fd_found}"/>
       <MathOperation name="attack_point_in_front" a="{fire}" b="{standoff}" operator="+" result="{attack_point}"/>
@@ -61,6 +61,7 @@
       <input_port name="standoff">offset from the fire to the attack point, along the facade normal</input_port>
       <input_port name="facing">heading that points the nozzle at the facade [rad]</input_port>
       <input_port name="detection_time" default="240.0"/>
+      <input_port name="sweep_speed" default="0.6">speed along the facade [m/s]: the fire stays in view for the detection to confirm it</input_port>
     </SubTree>
     <SubTree ID="GotoAndLand">
       <input_port name="home"/>

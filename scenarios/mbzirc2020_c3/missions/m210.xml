@@ -10,7 +10,7 @@
         <SubTree ID="FacadeMission" name="east_facade"
                  facade_path="13.5,1,2.5 | 13.5,10,2.5 | 13.5,10,7.5 | 13.5,1,7.5 | 13.5,1,12.5 | 13.5,10,12.5" standoff="2.5;0;0" facing="3.14159"/>
       </ForceSuccess>
-      <SubTree ID="GotoAndLand" name="home" home="-1;-12;4"/>
+      <SubTree ID="GotoAndLand" name="home" home="{home}"/>
     </Sequence>
   </BehaviorTree>
 </root>

@@ -17,7 +17,7 @@
         <SubTree ID="FacadeMission" name="west_facade"
                  facade_path="-3,1,7.5 | -3,10,7.5 | -3,10,12.5 | -3,1,12.5" standoff="-2.5;0;0" facing="0.0"/>
       </ForceSuccess>
-      <SubTree ID="GotoAndLand" name="home" home="-4;-12;4"/>
+      <SubTree ID="GotoAndLand" name="home" home="{home}"/>
     </Sequence>
   </BehaviorTree>
 </root>

@@ -13,3 +13,13 @@ odometry_source: loam
 odometry:
   deskew: true
 odometry_compute: {mean_ms: 25.0, jitter_ms: 5.0, min_ms: 10.0}
+# Fire perception and extinguishing (robot::FireOnboardConfig): the camera as calibrated, the
+# nozzle as mounted and the jet as measured on the bench (a 45-degree throw lands 3 m away).
+fire:
+  cameras:
+    - {name: front, mount: front, width: 320, height: 240, hfov_deg: 32.0,
+       extrinsics: {offset: [0.3, 0.0, -0.05], roll_pitch_yaw_deg: [0.0, 10.0, 0.0]}}
+  nozzle:
+    mount: body
+    pose: {offset: [0.45, 0.0, -0.1], roll_pitch_yaw_deg: [0.0, -5.0, 0.0]}
+    jet: {exit_speed_m_s: 8.73, drag_time_s: 0.6, spread_deg: 1.5, target_opening_m: 0.3}

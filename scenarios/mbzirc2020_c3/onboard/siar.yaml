@@ -17,3 +17,24 @@ odometry:
   # mapping drive); outdoors (the UAVs) the far returns need the looser test.
   mapping: {plane_residual_m: 0.08}
 odometry_compute: {mean_ms: 25.0, jitter_ms: 5.0, min_ms: 10.0}
+# Planning on the floor slice at the map's 0.2 m: the 1.4 m doors leave 0.4 m of free centre
+# line at 0.45 m of inflation (SIAR is 0.55 m in radius); the paper's UGV planner values (LoS
+# 1.5 m, C_w 0.15) with the obstacle cost from SIAR's radius keep the path off the jambs.
+navigation:
+  resolution_m: 0.2
+  inflation_m: 0.45
+  planner: {search: {cost_weight: 0.15, max_los_m: 1.5, cost_radius_m: 0.55}}
+# Fire perception and extinguishing (robot::FireOnboardConfig): the camera and the hose both sit
+# on the pan & tilt unit; the jet as measured on the bench (a 45-degree throw lands 2 m away).
+fire:
+  cameras:
+    - {name: front, mount: pan_tilt, width: 320, height: 240, hfov_deg: 32.0,
+       extrinsics: {offset: [0.05, 0.0, 0.08], roll_pitch_yaw_deg: [0.0, 0.0, 0.0]}}
+  pan_tilt: {present: true, offset: [0.2, 0.0, 0.9], tilt_min_deg: -30.0, tilt_max_deg: 60.0}
+  nozzle:
+    mount: pan_tilt
+    pose: {offset: [0.15, 0.0, -0.05], roll_pitch_yaw_deg: [0.0, 0.0, 0.0]}
+    jet: {exit_speed_m_s: 6.50, drag_time_s: 0.6, spread_deg: 1.5, target_opening_m: 0.3}
+  # SIAR confirms from where it stands (an inspection point): no viewpoint baseline.
+  perception:
+    tracker: {min_baseline_m: 0.0}

@@ -80,6 +80,13 @@ SubscriptionId InProcessNetwork::subscribe(const HostId& host, const std::string
   return id;
 }
 
+std::vector<std::string> InProcessNetwork::subscribedTopics(const HostId& host) const {
+  std::set<std::string> topics;
+  for (const auto& [id, s] : subscribers_)
+    if (s.host == host) topics.insert(s.topic);
+  return {topics.begin(), topics.end()};
+}
+
 void InProcessNetwork::unsubscribe(SubscriptionId id) {
   const auto it = subscribers_.find(id);
   if (it == subscribers_.end()) return;

@@ -5,7 +5,8 @@
 
 namespace brigade::control {
 
-void UavTracker::setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading) {
+void UavTracker::setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading, bool hold_heading) {
+  hold_heading_ = hold_heading;
   path_ = std::move(path);
   heading_ = heading;
   progress_ = 0;
@@ -40,7 +41,8 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
     const Eigen::Vector3d error = out.target - p;
     const double stop_speed = std::sqrt(2.0 * params_.max_acceleration_m_s2 * std::max(0.0, to_goal - 0.5 * params_.goal_tolerance_m));
     for (int i = 0; i < 3; ++i) {
-      const double limit = std::min(i < 2 ? params_.max_horizontal_m_s : params_.max_vertical_m_s, stop_speed);
+      const double horizontal_limit = speed_limit_ ? std::min(*speed_limit_, params_.max_horizontal_m_s) : params_.max_horizontal_m_s;
+      const double limit = std::min(i < 2 ? horizontal_limit : params_.max_vertical_m_s, stop_speed);
       desired[i] = std::clamp(params_.gain_1_s * error[i], -limit, limit);
     }
   }
@@ -50,7 +52,7 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
   if (out.status == TrackingStatus::GoalReached) last_.setZero();
   out.command.linear = last_;
   const Eigen::Vector2d horizontal = last_.head<2>();
-  if (heading_ && (!params_.face_travel || out.status == TrackingStatus::GoalReached || horizontal.norm() < 0.3)) {
+  if (heading_ && (!params_.face_travel || hold_heading_ || out.status == TrackingStatus::GoalReached || horizontal.norm() < 0.3)) {
     out.command.yaw_rate = turnTo(*heading_);
   } else if (params_.face_travel && horizontal.norm() >= 0.3) {
     out.command.yaw_rate = turnTo(std::atan2(horizontal.y(), horizontal.x()));

@@ -52,6 +52,13 @@ Pose3 makePose(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rot
   return p;
 }
 
+Pose3 interpolatePose(const Pose3& a, const Pose3& b, double s) {
+  Pose3 p = Pose3::Identity();
+  p.translation() = (1 - s) * a.translation() + s * b.translation();
+  p.linear() = Eigen::Quaterniond(a.linear()).slerp(s, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  return p;
+}
+
 Pose3 yawOnly(const Pose3& pose) {
   Pose3 p = Pose3::Identity();
   p.linear() = Eigen::AngleAxisd(yawOf(pose), Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -213,7 +213,7 @@ void Localizer::initializeGlobal(std::optional<Eigen::AlignedBox3d> box, std::op
   converged_score_ = 0;
 }
 
-void Localizer::predict(double dx, double dy, double dz, double dyaw) {
+void Localizer::predict(double dx, double dy, double dz, double dyaw, double noise_scale) {
   assertInitialized();
   if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(dz) || !std::isfinite(dyaw)) {
     throw Error("localization: odometry increment is not finite");
@@ -221,10 +221,11 @@ void Localizer::predict(double dx, double dy, double dz, double dyaw) {
   const auto& m = params_.motion;
   const bool mcl3d = params_.baseline == "mcl3d";
   // mcl3d has no fixed-deviation terms: only noise proportional to the increments.
-  const double nx = mcl3d ? 0 : m.n_x_m, ny = mcl3d ? 0 : m.n_y_m, nyaw = mcl3d ? 0 : m.n_yaw_rad;
-  const double nz = mcl3d ? 0 : (params_.ugv ? params_.ugv_n_z_m : m.n_z_m);
-  const double sdx = std::abs(dx) * m.translation_ratio, sdy = std::abs(dy) * m.translation_ratio;
-  const double sdz = params_.ugv ? 0.0 : std::abs(dz) * m.z_ratio, sdyaw = std::abs(dyaw) * m.yaw_ratio;
+  const double k = noise_scale;
+  const double nx = mcl3d ? 0 : k * m.n_x_m, ny = mcl3d ? 0 : k * m.n_y_m, nyaw = mcl3d ? 0 : k * m.n_yaw_rad;
+  const double nz = mcl3d ? 0 : (params_.ugv ? params_.ugv_n_z_m : k * m.n_z_m);
+  const double sdx = k * std::abs(dx) * m.translation_ratio, sdy = k * std::abs(dy) * m.translation_ratio;
+  const double sdz = params_.ugv ? 0.0 : k * std::abs(dz) * m.z_ratio, sdyaw = k * std::abs(dyaw) * m.yaw_ratio;
   const auto s = stream_.child("predict").child(draw_++);
   for (std::size_t i = 0; i < x_.size(); ++i) {
     auto rng = s.at(i);
@@ -258,6 +259,7 @@ const std::vector<double>& Localizer::weigh(const PreparedScan& scan) {
   const std::size_t n = x_.size(), m = scan.size();
   score_.assign(n, 0.0);
   const bool mcl3d = params_.baseline == "mcl3d";
+  const double body_check_dz = params_.body_check_height_m;
   const double norm = 1.0 / (static_cast<double>(m) * map::LikelihoodGrid::kScale);
   const float* px = scan.x.data();
   const float* py = scan.y.data();
@@ -286,7 +288,7 @@ const std::vector<double>& Localizer::weigh(const PreparedScan& scan) {
       grid_.accumulate(px, py, pz, m, c, s, tx, ty, tz, lanes, sum);
       for (std::size_t k = 0; k < k_end; ++k) {
         const std::size_t i = b + k;
-        const Eigen::Vector3d at(x_[i], y_[i], z_[i]);
+        const Eigen::Vector3d at(x_[i], y_[i], z_[i] + body_check_dz);
         // The robot is not inside a wall (ours); amcl3d zeroes particles outside the map.
         const bool impossible = mcl3d ? !map_.geometry().contains(at) : map_.atWorld(at) == map::CellState::Occupied;
         score_[i] = impossible ? 0.0 : sum[k] * norm;
@@ -406,9 +408,22 @@ void Localizer::resample(int count, std::optional<double> altitude_m, std::optio
     if (!std::isfinite(*altitude_m) || *altitude_m < 0) throw Error("localization: altimeter range is not finite");
     // The altimeter sees whatever is below (ground, slab, roof): z = that surface + the range.
     const auto sa = stream_.child("altimeter").child(draw_++);
+    // A fraction keeps the LIDAR's finer z; all follow the altimeter when a converged cloud is
+    // far off it (a cloud re-localizing over the map has no one height to compare).
+    double fraction = params_.altimeter_redraw_fraction;
+    if (fraction < 1.0 && health_ != msgs::LocalizationHealth::Converged) altimeter_disagreements_ = 0;
+    if (fraction < 1.0 && health_ == msgs::LocalizationHealth::Converged) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::size_t m = 0; m < out; ++m) mean += Eigen::Vector3d(x_[m], y_[m], z_[m]);
+      mean /= static_cast<double>(out);
+      const auto surface = surfaceBelow(mean.x(), mean.y(), mean.z() + params_.altimeter_sigma_m);
+      const bool off = surface && std::abs(mean.z() - (*surface + *altitude_m)) > params_.altimeter_disagreement_m;
+      altimeter_disagreements_ = off ? altimeter_disagreements_ + 1 : 0;
+      if (altimeter_disagreements_ >= params_.altimeter_disagreement_updates) fraction = 1.0;
+    }
     for (std::size_t m = 0; m < out; ++m) {
       auto ra = sa.at(m);
-      if (params_.altimeter_redraw_fraction < 1.0 && !ra.bernoulli(params_.altimeter_redraw_fraction)) continue;
+      if (fraction < 1.0 && !ra.bernoulli(fraction)) continue;
       if (const auto surface = surfaceBelow(x_[m], y_[m], z_[m] + params_.altimeter_sigma_m)) {
         z_[m] = *surface + *altitude_m + params_.altimeter_sigma_m * ra.normal();
       }
@@ -512,7 +527,7 @@ StepReport Localizer::step(const StepInput& in) {
     // scan, so that a hovering robot still re-localizes.
     const bool eager = !mcl3d && health_ != msgs::LocalizationHealth::Converged;
     if (!moved && !eager) return report;
-    predict(dx, dy, dz, dyaw);
+    predict(dx, dy, dz, dyaw, in.odom_reliable ? 1.0 : params_.unreliable_odometry_noise_scale);
   }
   last_odom_ = in.odom;
   have_odom_ = true;

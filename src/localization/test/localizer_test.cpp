@@ -100,6 +100,24 @@ TEST(Localizer, TheTruePoseScoresHighAndAParticleInsideAWallLow) {
   EXPECT_NEAR(loc.score({2.0, 3.0, 1.5, 0.3}, scan), s[0], 1e-12);
 }
 
+// A robot's base_link on the floor lies in the floor's top cell: not "inside a wall" for it.
+TEST(Localizer, ARobotOnTheFloorIsNotInsideIt) {
+  const auto& f = fixture();
+  auto cloud = test::scanFrom(f.grid, 2.0, 3.0, 0.65, 0.3);  // the sensor 0.7 m above base_link
+  for (auto& q : cloud.points) q.z() += 0.7f;
+  const Pose4 on_floor{2.0, 3.0, -0.05, 0.3};
+  ASSERT_EQ(f.grid.atWorld(Eigen::Vector3d(2.0, 3.0, -0.05)), map::CellState::Occupied);
+  auto p = defaults();
+  p.ugv = true;
+  Localizer ugv(f.grid, f.likelihood, p, RandomStream(2));
+  ugv.setParticles({on_floor});
+  EXPECT_GT(ugv.weigh(prepareScan(cloud, 0, 0, p))[0], 0.7);
+  p.body_check_height_m = 0.0;  // the body at base_link: inside the floor
+  Localizer inside(f.grid, f.likelihood, p, RandomStream(2));
+  inside.setParticles({on_floor});
+  EXPECT_EQ(inside.weigh(prepareScan(cloud, 0, 0, p))[0], 0.0);
+}
+
 TEST(Localizer, WeightingDoesNotDependOnTheThreadCount) {
   const auto& f = fixture();
   const auto cloud = test::scanFrom(f.grid, 2.0, 3.0, 1.5, 0.3);

@@ -18,6 +18,17 @@ void Mounting::visit(ParamVisitor& v) {
             "roll_pitch_yaw_deg", "must be finite, within +-360 deg");
 }
 
+void NavigationParams::visit(ParamVisitor& v) {
+  v.value("resolution_m", resolution_m, "planning grid cell (the prior map resampled) [m]", {.min = 0.05, .max = 2.0});
+  v.value("inflation_m", inflation_m, "robot radius plus margin the obstacles grow by [m]", {.min = 0.0, .max = 5.0});
+  v.values("floor_slice_m", floor_slice_m, "UGV: [min, max] heights of the floor slice it plans on [m]", {}, 2);
+  v.group("planner", planner, "global planner (Lazy Theta*)");
+  v.group("uav_tracker", uav_tracker, "UAV path tracker");
+  v.group("ugv_tracker", ugv_tracker, "UGV pure pursuit");
+  v.group("motion", motion, "motion task timeouts and tolerances");
+  v.check(floor_slice_m.size() != 2 || floor_slice_m[1] > floor_slice_m[0], "floor_slice_m", "must be [min, max] with max > min");
+}
+
 void OnboardConfig::visit(ParamVisitor& v) {
   v.choice("platform", platform, "the airframe or vehicle", {"m600", "m210", "siar"});
   v.choice("kind", kind, "aerial or ground robot", {"uav", "ugv"});
@@ -29,6 +40,8 @@ void OnboardConfig::visit(ParamVisitor& v) {
   v.group("odometry_compute", odometry_compute, "onboard time of one LOAM scan");
   v.group("localization", localization, "Monte Carlo localization on the prior map");
   v.group("localization_compute", localization_compute, "onboard time of one filter update");
+  v.group("navigation", navigation, "planning grid, planner, trackers");
+  v.group("fire", fire, "thermal cameras, pan & tilt unit, nozzle and jet model, fire perception");
 }
 
 OnboardConfig loadOnboardConfig(const std::filesystem::path& file) { return loadParams<OnboardConfig>(file); }

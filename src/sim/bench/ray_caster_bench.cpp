@@ -58,24 +58,29 @@ void BM_CastLidarArenaOctomap(benchmark::State& state) {
 BENCHMARK(BM_CastLidarArenaOctomap)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A thermal frame of the default scenario's fires from a UAV facing the tower at 16 m, as the
-// scripted loop sees it (the camera budget: 5 cameras at 9 Hz within the real-time factor).
+// scripted loop sees it (the camera budget: 5 cameras at 9 Hz within the real-time factor);
+// argument 1 adds the scenario's hot objects (plates, glints, exhausts).
 void BM_ThermalFrameArena(benchmark::State& state) {
+  const bool hot_objects = state.range(0) != 0;
   const auto scenario = sim::loadScenario(std::filesystem::path(BRIGADE_SOURCE_DIR) / "scenarios/mbzirc2020_c3/default.yaml");
   const sim::RayCaster caster(scenario.world.mesh);
   const sim::ThermalCamera cam(sim::ThermalCameraParams{}, RandomStream(1));
   std::vector<sim::FireAppearance> looks(scenario.fires.size());
   for (auto& l : looks) l.flame_height_m = 0.5, l.flame_celsius = 450;
-  const sim::ThermalScene scene{&scenario.world, &caster, scenario.fires, looks};
   std::uint64_t frame = 0;
   for (auto _ : state) {
     const double a = -kPi / 2 + 0.1 * static_cast<double>(frame % 16);
     const Pose3 pose = makePose(5.2 + 16 * std::cos(a), 5.6 + 16 * std::sin(a), 7.5, 0, 0.17, a + kPi);
+    std::vector<sim::HotSpot> hot;
+    for (const auto& h : scenario.hot_objects)
+      if (auto spot = hot_objects ? h.seenFrom(pose.translation(), Time{}, scenario.spec.sun) : std::nullopt) hot.push_back(*spot);
+    const sim::ThermalScene scene{&scenario.world, &caster, scenario.fires, looks, hot};
     auto out = cam.render(scene, pose, Time{}, frame++, "cam");
     benchmark::DoNotOptimize(out.image.celsius.data());
   }
   state.counters["frames_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_ThermalFrameArena)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ThermalFrameArena)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 

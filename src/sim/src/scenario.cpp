@@ -1,5 +1,6 @@
 #include "brigade/sim/scenario.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
@@ -105,6 +106,51 @@ Scenario loadScenario(const std::filesystem::path& file, std::optional<std::uint
     if (!names.count(s.spec.resets[i].robot))
       throw ParamError(file, lineOf(root["resets"], i), "resets[" + std::to_string(i) + "].robot",
                        "no robot named '" + s.spec.resets[i].robot + "'");
+
+  // Hot things that are not fires: inside the arena, a name each.
+  std::set<std::string> hot_names;
+  for (std::size_t i = 0; i < s.spec.hot_objects.size(); ++i) {
+    auto& h = s.spec.hot_objects[i];
+    const int line = lineOf(root["hot_objects"], i);
+    const std::string key = "hot_objects[" + std::to_string(i) + "]";
+    if (h.name.empty()) h.name = fmt::format("{}_{}", h.kind, i);
+    if (!hot_names.insert(h.name).second) throw ParamError(file, line, key + ".name", "hot object '" + h.name + "' appears twice");
+    const auto outside = [&](const Eigen::Vector3d& p) {
+      return (p.array() < s.world.bounds_min.array()).any() || (p.array() > s.world.bounds_max.array()).any();
+    };
+    if (outside(h.position)) throw ParamError(file, line, key + ".position", "hot object '" + h.name + "' lies outside the arena");
+    if (h.kind == "exhaust" && h.speed_m_s > 0 && outside(h.path_to))
+      throw ParamError(file, line, key + ".path_to", "the path of '" + h.name + "' leaves the arena");
+    s.hot_objects.emplace_back(h, s.world.ambient_celsius);
+  }
+  // Comm outages name hosts of the team (or the station); mounting errors name robots and cameras.
+  const auto known_host = [&](const std::string& h) { return h == "station" || names.count(h) > 0; };
+  for (std::size_t i = 0; i < s.spec.comm_outages.size(); ++i) {
+    const auto& c = s.spec.comm_outages[i];
+    const int line = lineOf(root["comm_outages"], i);
+    const std::string key = "comm_outages[" + std::to_string(i) + "]";
+    if (!known_host(c.host)) throw ParamError(file, line, key + ".host", "no robot named '" + c.host + "' (nor the station)");
+    if (!c.peer.empty() && !known_host(c.peer)) throw ParamError(file, line, key + ".peer", "no robot named '" + c.peer + "' (nor the station)");
+    if (c.peer == c.host) throw ParamError(file, line, key + ".peer", "a host has no link to itself");
+  }
+  std::set<std::string> misaligned;
+  for (std::size_t i = 0; i < s.spec.mounting_errors.size(); ++i) {
+    const auto& m = s.spec.mounting_errors[i];
+    const int line = lineOf(root["mounting_errors"], i);
+    const std::string key = "mounting_errors[" + std::to_string(i) + "]";
+    const auto robot = std::find_if(s.spec.robots.begin(), s.spec.robots.end(), [&](const RobotSpec& r) { return r.name == m.robot; });
+    if (robot == s.spec.robots.end()) throw ParamError(file, line, key + ".robot", "no robot named '" + m.robot + "'");
+    if (!misaligned.insert(m.robot).second) throw ParamError(file, line, key + ".robot", "robot '" + m.robot + "' has two entries");
+    const auto& n = m.nozzle;
+    const bool nozzle_error = n.pan_deg != 0 || n.tilt_deg != 0 || n.roll_deg != 0 || n.offset.norm() > 0;
+    if (nozzle_error && !robot->loaded.has_pump) throw ParamError(file, line, key + ".nozzle", "robot '" + m.robot + "' has no nozzle");
+    for (std::size_t c = 0; c < m.cameras.size(); ++c) {
+      const auto& cams = robot->loaded.thermal_cameras;
+      if (std::none_of(cams.begin(), cams.end(), [&](const ThermalCameraParams& p) { return p.name == m.cameras[c].camera; }))
+        throw ParamError(file, line, key + ".cameras[" + std::to_string(c) + "].camera",
+                         "robot '" + m.robot + "' has no camera named '" + m.cameras[c].camera + "'");
+    }
+  }
 
   // Random clutter last: it keeps clear of robots, fires, the take-off zone and other geometry.
   const auto& rc = s.spec.random_clutter;

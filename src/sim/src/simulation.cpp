@@ -1,5 +1,6 @@
 #include "brigade/sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -39,6 +40,8 @@ struct Simulation::Robot {
   std::uint64_t lidar2d_count = 0;
   std::optional<PanTiltUnit> pan_tilt;
   std::optional<WaterJet> jet;
+  Pose3 nozzle_error = Pose3::Identity();  ///< the scenario's mounting error, unknown to the robot
+  std::vector<Pose3> camera_errors;        ///< per camera
   bool pump_on = false;
   double water_ml = 0;
   std::vector<Blanket> blankets;  ///< carried; the front one hangs on the magnets
@@ -80,10 +83,25 @@ struct Simulation::Robot {
 
 struct Simulation::FireState {
   double water_ml = 0;
+  std::vector<double> water_ml_by_robot;  ///< per robot, in team order
   Attacker by = Attacker::None;
   std::vector<GroundCover> covers;
+  std::vector<std::size_t> cover_robot;  ///< who dropped each cover
   double phase[3] = {0, 0, 0};  ///< flame flicker
+  std::vector<float> wetness;    ///< ml per cell of the plate's grid at wet_updated (empty: dry)
+  Time wet_updated{};
 };
+
+namespace {
+
+/// Lets the plate's wet cells dry (reheat) from their last update to `now`.
+void dryUntil(std::vector<float>& wetness, Time& updated, Time now, double fade_time_s) {
+  const double k = std::exp(-std::max(0.0, toSeconds(now - updated)) / fade_time_s);
+  for (float& w : wetness) w = static_cast<float>(w * k);
+  updated = now;
+}
+
+}  // namespace
 
 struct Simulation::ReleasedBlanket {
   std::size_t robot = 0;
@@ -119,6 +137,14 @@ Simulation::Simulation(Scenario scenario, comm::InProcessNetwork& network)
     if (prof.lidar2d.enabled) r->lidar2d.emplace(prof.lidar2d);
     if (prof.has_pan_tilt) r->pan_tilt.emplace(prof.pan_tilt);
     if (prof.has_pump) r->jet.emplace(prof.pump);
+    r->camera_errors.assign(r->cameras.size(), Pose3::Identity());
+    for (const auto& m : scenario_.spec.mounting_errors) {
+      if (m.robot != r->spec.name) continue;
+      r->nozzle_error = m.nozzle.pose();
+      for (const auto& ce : m.cameras)
+        for (std::size_t c = 0; c < r->cameras.size(); ++c)
+          if (r->cameras[c].params().name == ce.camera) r->camera_errors[c] = ce.pose();
+    }
     r->water_ml = prof.has_pump ? 1000.0 * prof.water_litres : 0.0;
     if (r->uav)
       for (int b = 0; b < prof.blankets; ++b)
@@ -158,6 +184,7 @@ Simulation::Simulation(Scenario scenario, comm::InProcessNetwork& network)
     robots_.push_back(std::move(r));
   }
   fire_state_.resize(scenario_.fires.size());
+  for (auto& st : fire_state_) st.water_ml_by_robot.assign(robots_.size(), 0.0);
   stats_.fire_seen.assign(scenario_.fires.size(), false);
   for (std::size_t i = 0; i < fire_state_.size(); ++i) {
     auto rng = random_.child("flame").at(i);
@@ -218,6 +245,20 @@ void Simulation::start() {
       scheduleEvery(std::chrono::milliseconds(50), phase, [this, r] {
         msgs::PanTiltState m{{network_->now(), r->spec.name + "/base_link"}, r->pan_tilt->pan(), r->pan_tilt->tilt()};
         r->bus->publish(r->spec.name + "/pan_tilt/state", std::move(m));
+      });
+    }
+    if (r->uav) {
+      // DJI's flight_status at 10 Hz: what the autopilot says, not the truth's "airborne".
+      scheduleEvery(std::chrono::milliseconds(100), phase, [this, r] {
+        msgs::FlightStatus m;
+        m.header = {network_->now(), r->spec.name + "/base_link"};
+        switch (r->uav->mode()) {
+          case UavDynamics::Mode::Landed: m.mode = msgs::FlightStatus::Mode::OnGround; break;
+          case UavDynamics::Mode::TakingOff: m.mode = msgs::FlightStatus::Mode::TakingOff; break;
+          case UavDynamics::Mode::Flying: m.mode = msgs::FlightStatus::Mode::InAir; break;
+          case UavDynamics::Mode::Landing: m.mode = msgs::FlightStatus::Mode::Landing; break;
+        }
+        r->bus->publish(r->spec.name + "/flight_status", std::move(m));
       });
     }
     scheduleEvery(std::chrono::milliseconds(500), phase, [this, r] {
@@ -300,6 +341,18 @@ FireAppearance Simulation::appearance(std::size_t i, Time t) const {
     a.flame_celsius = f.flame_celsius * (0.9 + 0.1 * std::sin(2 * kPi * 2.2 * s + st.phase[2]));
   }
   a.covers = st.covers;
+  if (!st.wetness.empty()) {
+    // A film of soak_mm cools a cell 63 % of the way to the water; the plate reheats meanwhile.
+    const auto& wet = scenario_.spec.wet_spots;
+    const double cell = 2 * f.half_size_m / wet.cells;
+    const double soak_ml = wet.soak_mm * 1e3 * cell * cell;
+    const double k = std::exp(-std::max(0.0, toSeconds(t - st.wet_updated)) / wet.fade_time_s);
+    const double span = std::max(0.0, f.celsius - wet.water_celsius);
+    a.cooling.resize(st.wetness.size());
+    for (std::size_t c = 0; c < st.wetness.size(); ++c)
+      a.cooling[c] = static_cast<float>(span * (1 - std::exp(-k * st.wetness[c] / soak_ml)));
+    a.cooling_cells = wet.cells;
+  }
   return a;
 }
 
@@ -308,8 +361,11 @@ void Simulation::captureThermal(Robot& r, std::size_t c, Time now) {
   const ThermalCamera& cam = r.cameras[c];
   std::vector<FireAppearance> looks(scenario_.fires.size());
   for (std::size_t i = 0; i < looks.size(); ++i) looks[i] = appearance(i, now);
-  const ThermalScene scene{&scenario_.world, caster_.get(), scenario_.fires, looks};
-  const Pose3 pose = mountPose(r, r.poseAt(now), cam.params().mount) * cam.mountPose();
+  const Pose3 pose = mountPose(r, r.poseAt(now), cam.params().mount) * cam.mountPose() * r.camera_errors[c];
+  std::vector<HotSpot> hot;
+  for (const auto& h : scenario_.hot_objects)
+    if (auto spot = h.seenFrom(pose.translation(), now, scenario_.spec.sun)) hot.push_back(*spot);
+  const ThermalScene scene{&scenario_.world, caster_.get(), scenario_.fires, looks, hot};
   const std::string frame = r.spec.name + "/thermal_" + cam.params().name + "_optical";
   auto out = cam.render(scene, pose, now, r.camera_counts[c]++, frame);
   for (std::size_t i = 0; i < out.fire_pixels.size(); ++i)
@@ -328,7 +384,7 @@ void Simulation::stepActuators(Robot& r, double dt, Time now) {
       const double ml = std::min(r.jet->params().flow_ml_s * dt, r.water_ml);
       r.water_ml -= ml;
       stats_.water_emitted_ml += ml;
-      const Pose3 nozzle = mountPose(r, body, r.jet->params().mount) * r.jet->nozzleMountPose();
+      const Pose3 nozzle = mountPose(r, body, r.jet->params().mount) * r.jet->nozzleMountPose() * r.nozzle_error;
       auto rng = r.stream.child("jet").at(physics_steps_);
       r.jet->emit(nozzle, r.velocity(), ml, rng);
       if (r.water_ml <= 0) r.pump_on = false;
@@ -338,11 +394,26 @@ void Simulation::stepActuators(Robot& r, double dt, Time now) {
       const Eigen::Vector3f up_from = body.translation().cast<float>() + Eigen::Vector3f(0, 0, 0.5f);
       if (caster_->cast(Ray{up_from, {0, 0, 1}, 0.0f, 30.0f}).hit()) wind.setZero();
       std::vector<double> ml(scenario_.fires.size(), 0.0);
-      r.jet->advance(dt, wind, *caster_, scenario_.fires, ml);
+      std::vector<FaceHit> face_hits;
+      r.jet->advance(dt, wind, *caster_, scenario_.fires, ml, &face_hits);
+      const auto& wet = scenario_.spec.wet_spots;
+      for (const auto& hit : face_hits) {
+        FireState& st = fire_state_[hit.fire];
+        const Fire& f = scenario_.fires[hit.fire];
+        if (st.wetness.empty()) st.wetness.assign(static_cast<std::size_t>(wet.cells) * wet.cells, 0.0f), st.wet_updated = now;
+        dryUntil(st.wetness, st.wet_updated, now, wet.fade_time_s);
+        const auto cell = [&](double c) { return std::clamp(static_cast<int>(std::floor((c / f.half_size_m + 1) * 0.5 * wet.cells)), 0, wet.cells - 1); };
+        // A cell holds at most three soaking films; the rest runs off the plate.
+        const double cell_m = 2 * f.half_size_m / wet.cells;
+        const double hold_ml = 3 * wet.soak_mm * 1e3 * cell_m * cell_m;
+        float& w = st.wetness[static_cast<std::size_t>(cell(hit.uv.y())) * wet.cells + cell(hit.uv.x())];
+        w = static_cast<float>(std::min(hold_ml, w + hit.ml));
+      }
       const bool in_time = now.seconds() <= timeLimitSeconds();  // the judges stop counting at the limit
       for (std::size_t i = 0; i < ml.size(); ++i) {
         if (ml[i] <= 0 || !in_time) continue;
         fire_state_[i].water_ml += ml[i];
+        fire_state_[i].water_ml_by_robot[r.index] += ml[i];
         stats_.water_on_target_ml += ml[i];
         if (fire_state_[i].by == Attacker::None) fire_state_[i].by = r.uav ? Attacker::Uav : Attacker::Ugv;
       }
@@ -364,6 +435,7 @@ void Simulation::blanketLanded(const ReleasedBlanket& b) {
     if ((cover.centre - f.position.head<2>()).norm() > cover.half_extents.norm() + f.half_size_m) continue;
     if (std::abs(b.blanket.position().z() - f.position.z()) > 0.3) continue;  // landed on something else
     fire_state_[i].covers.push_back(cover);
+    fire_state_[i].cover_robot.push_back(b.robot);
     if (fire_state_[i].by == Attacker::None) fire_state_[i].by = robots_[b.robot]->uav ? Attacker::Uav : Attacker::Ugv;
   }
   logger("sim")->info("a blanket of {} landed at ({:.2f}, {:.2f}){}", robots_[b.robot]->spec.name, cover.centre.x(), cover.centre.y(),
@@ -380,6 +452,14 @@ std::vector<FireOutcome> Simulation::fireOutcomes() const {
     o.water_on_target_l = fire_state_[i].water_ml / 1000.0;
     o.covered_fraction = f.isDisc() ? coveredFraction(f, fire_state_[i].covers) : 0.0;
     o.by = fire_state_[i].by;
+    const FireState& st = fire_state_[i];
+    for (std::size_t k = 0; k < robots_.size(); ++k) {
+      std::vector<GroundCover> mine;
+      for (std::size_t c = 0; c < st.covers.size(); ++c)
+        if (st.cover_robot[c] == k) mine.push_back(st.covers[c]);
+      if (st.water_ml_by_robot[k] <= 0 && mine.empty()) continue;
+      o.contributions.push_back({robots_[k]->spec.name, st.water_ml_by_robot[k] / 1000.0, f.isDisc() ? coveredFraction(f, mine) : 0.0});
+    }
     out.push_back(o);
   }
   return out;
@@ -415,7 +495,12 @@ void Simulation::physicsStep(double dt) {
       for (int k = 0; k < 3; ++k) r.gust[k] = decay * r.gust[k] + kick * rng.normal() * (k == 2 ? 0.3 : 1.0);
       const Eigen::Vector3f probe = (r.position() + Eigen::Vector3d(0, 0, 0.05)).cast<float>();
       const auto down = caster_->cast(Ray{probe, {0, 0, -1}, 0.0f, 100.0f});
-      r.uav->step(dt, r.gust, down.hit() ? probe.z() - down.t : scenario_.world.ground_z);
+      // Under a slab or roof (through a window, indoors) only a draught of the gust gets in, as
+      // for the jet's drops; the gust state runs on, so it is back on the way out.
+      const Eigen::Vector3f above = (r.centre() + Eigen::Vector3d(0, 0, r.radius())).cast<float>();
+      const bool sheltered = wind.gust_stddev > 0 && caster_->cast(Ray{above, {0, 0, 1}, 0.0f, 30.0f}).hit();
+      const Eigen::Vector3d gust = sheltered ? Eigen::Vector3d(wind.sheltered_gust_fraction * r.gust) : r.gust;
+      r.uav->step(dt, gust, down.hit() ? probe.z() - down.t : scenario_.world.ground_z);
     } else {
       // The UGV follows the floor: probe down from above its step height at the new position.
       const double knee = r.ugv->position().z() + r.ugv->params().max_step_m + 0.05;

@@ -1,6 +1,7 @@
 #include "brigade/sim/thermal_camera.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -35,6 +36,14 @@ struct SampleAxis {
 };
 
 }  // namespace
+
+double FireAppearance::coolingAt(const Eigen::Vector2d& uv, double half_size_m) const {
+  if (cooling_cells <= 0 || cooling.size() < static_cast<std::size_t>(cooling_cells) * cooling_cells) return 0.0;
+  const auto cell = [&](double c) {
+    return std::clamp(static_cast<int>(std::floor((c / half_size_m + 1) * 0.5 * cooling_cells)), 0, cooling_cells - 1);
+  };
+  return cooling[static_cast<std::size_t>(cell(uv.y())) * cooling_cells + cell(uv.x())];
+}
 
 ThermalCamera::ThermalCamera(ThermalCameraParams params, const RandomStream& stream)
     : params_(std::move(params)), stream_(stream) {
@@ -183,7 +192,7 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
             bool covered = false;
             if (look)
               for (const auto& c : look->covers) covered = covered || c.contains((o + t * d).head<2>());
-            if (!covered) reading = fire.celsius, depth = t;
+            if (!covered) reading = fire.celsius - (look ? look->coolingAt(uv, fire.half_size_m) : 0.0), depth = t;
           }
         }
         if (flame) {
@@ -219,6 +228,76 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
     visible_pixels += counted;
     });
     frame.fire_pixels[fi] = visible_pixels.load();
+  }
+
+  // Hot things that are not fires: the same footprint, intersection and occlusion as the plates.
+  const double tan_h = (w / 2.0) / intrinsics_.fx, tan_v = (h / 2.0) / intrinsics_.fy;
+  const std::array<Eigen::Vector3d, 4> sides{Eigen::Vector3d(tan_h, -1, 0).normalized(), Eigen::Vector3d(tan_h, 1, 0).normalized(),
+                                             Eigen::Vector3d(tan_v, 0, -1).normalized(), Eigen::Vector3d(tan_v, 0, 1).normalized()};
+  for (const HotSpot& hs : scene.hot_spots) {
+    const double reach = hs.shape == HotSpot::Shape::Sphere ? hs.radius : std::hypot(hs.half_u, hs.half_v);
+    if ((hs.centre - o).norm() > params_.max_range_m + reach) continue;
+    // Outside the view frustum by more than its bounding sphere: nothing to draw.
+    const Eigen::Vector3d qc = world_to_camera * hs.centre;
+    if (qc.x() < -reach || std::any_of(sides.begin(), sides.end(), [&](const Eigen::Vector3d& n) { return n.dot(qc) < -reach; })) continue;
+    std::vector<Eigen::Vector3d> corners;
+    if (hs.shape == HotSpot::Shape::Sphere) {
+      for (double a : {-1.0, 1.0})
+        for (double b : {-1.0, 1.0})
+          for (double c : {-1.0, 1.0}) corners.push_back(hs.centre + hs.radius * Eigen::Vector3d(a, b, c));
+    } else {
+      for (double a : {-1.0, 1.0})
+        for (double b : {-1.0, 1.0}) corners.push_back(hs.centre + a * hs.half_u * hs.u_axis + b * hs.half_v * hs.v_axis);
+    }
+    int u0 = w, u1 = -1, v0 = h, v1 = -1, behind = 0;
+    for (const auto& c : corners) {
+      const Eigen::Vector3d q = world_to_camera * c;
+      if (q.x() <= 1e-3) {
+        ++behind;
+        continue;
+      }
+      const double uf = intrinsics_.fx * (-q.y() / q.x()) + intrinsics_.cx;
+      const double vf = intrinsics_.fy * (-q.z() / q.x()) + intrinsics_.cy;
+      u0 = std::min(u0, static_cast<int>(std::floor(uf)));
+      u1 = std::max(u1, static_cast<int>(std::floor(uf)));
+      v0 = std::min(v0, static_cast<int>(std::floor(vf)));
+      v1 = std::max(v1, static_cast<int>(std::floor(vf)));
+    }
+    if (behind == static_cast<int>(corners.size())) continue;
+    if (behind > 0) u0 = 0, v0 = 0, u1 = w - 1, v1 = h - 1;
+    u0 = std::max(u0, 0), v0 = std::max(v0, 0), u1 = std::min(u1, w - 1), v1 = std::min(v1, h - 1);
+    if (u0 > u1 || v0 > v1) continue;
+    tbb::parallel_for(tbb::blocked_range<int>(v0, v1 + 1, 8), [&](const tbb::blocked_range<int>& rows) {
+      for (int v = rows.begin(); v != rows.end(); ++v)
+        for (int u = u0; u <= u1; ++u) {
+          const Eigen::Vector3d d = (rot * pixelRay(u, v)).cast<double>();
+          double depth = std::numeric_limits<double>::infinity();
+          if (hs.shape == HotSpot::Shape::Sphere) {
+            const Eigen::Vector3d oc = o - hs.centre;
+            const double b = oc.dot(d), disc = b * b - (oc.squaredNorm() - hs.radius * hs.radius);
+            if (disc >= 0 && -b - std::sqrt(disc) > 0) depth = -b - std::sqrt(disc);
+          } else {
+            const double dn = d.dot(hs.normal);
+            if (dn < -1e-9) {
+              const double t = (hs.centre - o).dot(hs.normal) / dn;
+              const Eigen::Vector3d q = o + t * d - hs.centre;
+              if (t > 0 && std::abs(q.dot(hs.u_axis)) <= hs.half_u && std::abs(q.dot(hs.v_axis)) <= hs.half_v) depth = t;
+            }
+          }
+          if (!std::isfinite(depth) || depth > params_.max_range_m) continue;
+          const float limit = static_cast<float>(depth) - static_cast<float>(0.05 + 0.02 * depth);
+          const int i0 = su.lower[u], j0 = sv.lower[v];
+          const int i1 = std::min<int>(i0 + 1, static_cast<int>(gw) - 1), j1 = std::min<int>(j0 + 1, static_cast<int>(gh) - 1);
+          int nearer = 0;
+          for (int j : {j0, j1})
+            for (int i : {i0, i1}) nearer += sample_depth[static_cast<std::size_t>(j) * gw + i] < limit;
+          bool visible = nearer == 0;
+          if (nearer > 0 && nearer < 4) visible = !scene.caster->cast(Ray{origin, d.cast<float>(), 0.0f, limit}).hit();
+          if (!visible) continue;
+          float& out = img.celsius[static_cast<std::size_t>(v) * w + u];
+          out = std::max(out, static_cast<float>(hs.celsius));
+        }
+    });
   }
 
   // Noise from the shared normal table (one reader per 65536 pixels), then saturation and dead

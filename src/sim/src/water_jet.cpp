@@ -94,7 +94,7 @@ void WaterJet::emit(const Pose3& nozzle, const Eigen::Vector3d& carrier_velocity
 }
 
 double WaterJet::advance(double dt, const Eigen::Vector3d& wind, const RayCaster& caster, std::span<const Fire> fires,
-                         std::span<double> ml_per_fire) {
+                         std::span<double> ml_per_fire, std::vector<FaceHit>* face_hits) {
   const double tau = params_.drag_time_s;
   const double decay = std::exp(-dt / tau);
   const Eigen::Vector3d terminal = wind + Eigen::Vector3d(0, 0, -kGravity * tau);
@@ -126,6 +126,18 @@ double WaterJet::advance(double dt, const Eigen::Vector3d& wind, const RayCaster
     }
     if (hit.hit() || d.age_s > 10.0) {
       lost += d.ml;
+      if (face_hits && hit.hit()) {
+        const Eigen::Vector3d at = p0 + static_cast<double>(hit.t) * seg;
+        for (std::size_t i = 0; i < fires.size(); ++i) {
+          const Fire& f = fires[i];
+          if (std::abs((at - f.position).dot(f.normal)) > 0.05) continue;  // not on this face's plane
+          const Eigen::Vector2d uv = f.faceCoordinates(at);
+          if (f.onHotFace(uv)) {
+            face_hits->push_back({i, uv, d.ml});
+            break;
+          }
+        }
+      }
       continue;
     }
     d.position = p1;

@@ -25,20 +25,20 @@ TEST(Scoring, HandMadeOutcomeIsTheWeightedSum) {
   // The paper's trial 2: the UGV put 350 ml on the ground-floor indoor fire; a blanket covered
   // half of an outdoor fire; a facade fire on the first floor took 0.2 L.
   const std::vector<FireOutcome> outcome = {
-      {FireKind::Indoor, 0, 0.35, 0, Attacker::Ugv},
-      {FireKind::Outdoor, 0, 0, 0.5, Attacker::Uav},
-      {FireKind::Facade, 1, 0.2, 0, Attacker::Uav},
-      {FireKind::Indoor, 2, 1.7, 0, Attacker::Uav},  // more than a litre counts as one
+      {FireKind::Indoor, 0, 0.35, 0, Attacker::Ugv, {}},
+      {FireKind::Outdoor, 0, 0, 0.5, Attacker::Uav, {}},
+      {FireKind::Facade, 1, 0.2, 0, Attacker::Uav, {}},
+      {FireKind::Indoor, 2, 1.7, 0, Attacker::Uav, {}},  // more than a litre counts as one
   };
   const auto s = scoreTrial(outcome, ScoringVariant::Challenge3, false);
   EXPECT_DOUBLE_EQ(s.total, 0.35 * 10 + 0.5 * 10 + 0.2 * 8 + 1.0 * 24);
   EXPECT_DOUBLE_EQ(s.nominal_max, 100);
   EXPECT_DOUBLE_EQ(s.time_limit_s, 900);
-  const auto g = scoreTrial({{FireKind::Facade, 0, 1.0, 0, Attacker::Uav}}, ScoringVariant::GrandChallenge, true);
+  const auto g = scoreTrial({{FireKind::Facade, 0, 1.0, 0, Attacker::Uav, {}}}, ScoringVariant::GrandChallenge, true);
   EXPECT_DOUBLE_EQ(g.nominal_max, 80);
   EXPECT_DOUBLE_EQ(g.time_limit_s, 1500);
   EXPECT_TRUE(g.manual_mode);
-  EXPECT_THROW(scoreTrial({{FireKind::Outdoor, 0, 0, 1, Attacker::Uav}}, ScoringVariant::GrandChallenge, false), Error);
+  EXPECT_THROW(scoreTrial({{FireKind::Outdoor, 0, 0, 1, Attacker::Uav, {}}}, ScoringVariant::GrandChallenge, false), Error);
 }
 
 TEST(Scoring, MaxAchievableOfTheReferenceTeamIs74) {

@@ -32,7 +32,7 @@ struct Bench {
   }
   ThermalCamera::Frame render(const ThermalCamera& cam, const Pose3& pose, std::vector<FireAppearance> looks = {}) const {
     if (looks.empty()) looks.resize(fires.size());
-    const ThermalScene scene{&world, caster.get(), fires, looks};
+    const ThermalScene scene{&world, caster.get(), fires, looks, {}};
     return cam.render(scene, pose, Time{}, 0, "cam_optical");
   }
 };

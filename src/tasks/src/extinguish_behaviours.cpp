@@ -30,27 +30,54 @@ std::string UgvWaterBehaviour::check(const FireExtinguishGoal&) {
   return {};
 }
 
-void UgvWaterBehaviour::start(const FireExtinguishGoal&, Time now) {
+void UgvWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   phase_ = Phase::Scan;
   scan_index_ = 0;
   locked_ = 0;
-  phase_start_ = now;
+  phase_start_ = last_step_ = last_seen_ = now;
   water_start_ = ext_.waterLitres();
+  target_ = goal.fire_position;
+  pumping_s_ = shot_s_ = 0;
+  shots_done_ = wet_spots_ = 0;
+  dry_kept_ = pumping_ = false;
   ext_.pump(false);
 }
 
+void UgvWaterBehaviour::hold(Time now) {
+  msgs::PanTiltCommand cmd;
+  cmd.header.stamp = now;
+  cmd.mode = msgs::PanTiltCommand::Mode::Velocity;  // zero rates: stay
+  ext_.panTilt(cmd);
+}
+
 TaskStep UgvWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
-  const auto fire = view_.fire("pan_tilt");
+  const auto fire = view_.fire("pan_tilt", target_);
   const auto joints = ext_.panTiltState();
   feedback.fire_in_view = fire.has_value();
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
+  const double dt = toSeconds(now - last_step_);
+  last_step_ = now;
+  if (pumping_) pumping_s_ += dt, shot_s_ += dt;
+  if (fire) last_seen_ = now;
+  auto pump = [&](bool on) {
+    pumping_ = on;
+    ext_.pump(on);
+  };
+  // The pump stops through the Bus and a tick later: stop early by the flow of that margin.
+  const double flow_l_s = pumping_s_ > 1.0 ? feedback.water_used_l / pumping_s_ : 0.0;
+  const bool allotment_spent = feedback.water_used_l + flow_l_s * p_.stop_margin_s >= p_.max_water_l;
+  if (pumping_s_ > 0 && (pumping_s_ >= p_.eject_s || ext_.waterLitres() <= 0 || allotment_spent)) {
+    pump(false);
+    hold(now);
+    return TaskStep::Succeeded;
+  }
   msgs::PanTiltCommand cmd;
   cmd.header.stamp = now;
   switch (phase_) {
     case Phase::Scan: {
       if (fire) {
-        phase_ = Phase::Centre;
-        phase_start_ = now;
+        phase_ = Phase::Sight;
+        locked_ = 0;
         break;
       }
       const Eigen::Vector2d target = p_.scan[scan_index_];
@@ -66,46 +93,75 @@ TaskStep UgvWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       }
       return TaskStep::Running;
     }
-    case Phase::Centre:
-    case Phase::Eject:
-      break;
-  }
-  if (phase_ == Phase::Centre) {
-    if (!fire) {
-      locked_ = 0;
-      if (toSeconds(now - phase_start_) > 5.0) {
-        result.message = "ugv_water: the fire left the image while centring";
-        return TaskStep::Aborted;
+    case Phase::Aim: {
+      cmd.mode = msgs::PanTiltCommand::Mode::Position;
+      cmd.pan = aim_.x();
+      cmd.tilt = aim_.y();
+      ext_.panTilt(cmd);
+      // The fire is out of the camera's view now (the jet is thrown high): the joints say
+      // whether the hose points where the jet model wants it; pump only then.
+      const bool on_aim = joints && std::abs(joints->pan - aim_.x()) < p_.aim_tolerance_rad && std::abs(joints->tilt - aim_.y()) < p_.aim_tolerance_rad;
+      pump(on_aim);
+      if (shots_done_ < p_.calibration_shots && shot_s_ >= p_.calibration_burst_s) {
+        pump(false);
+        phase_ = Phase::Look;
+        locked_ = 0;
+        phase_start_ = last_seen_ = now;
       }
       return TaskStep::Running;
     }
-    phase_start_ = now;
-    const Eigen::Vector2d e = p_.zone.center - fire->pixel;
-    cmd.mode = msgs::PanTiltCommand::Mode::Velocity;
-    cmd.pan = clampAbs(p_.gain_rad_s_per_px * e.x(), p_.max_rate_rad_s);    // fire to the left: pan left
-    cmd.tilt = clampAbs(-p_.gain_rad_s_per_px * e.y(), p_.max_rate_rad_s);  // fire below: tilt down
-    ext_.panTilt(cmd);
-    locked_ = p_.zone.contains(fire->pixel) ? locked_ + 1 : 0;
-    if (locked_ >= p_.lock_frames && joints) {
-      phase_ = Phase::Eject;
-      phase_start_ = now;
-      locked_angles_ = Eigen::Vector2d(joints->pan, joints->tilt);
-      ext_.pump(true);
+    case Phase::Sight:
+    case Phase::Look:
+      break;
+  }
+  // Sight (or look back at the plate): hold the fire at the sighting pixel with the unit still.
+  if (!fire) {
+    locked_ = 0;
+    if (phase_ == Phase::Look) {
+      // Back from the aim to where the fire was sighted.
+      cmd.mode = msgs::PanTiltCommand::Mode::Position;
+      cmd.pan = sight_joints_.x();
+      cmd.tilt = sight_joints_.y();
+      ext_.panTilt(cmd);
+    } else {
+      hold(now);
+    }
+    if (toSeconds(now - last_seen_) > 5.0) {
+      result.message = "ugv_water: the fire left the image while sighting";
+      return TaskStep::Aborted;
     }
     return TaskStep::Running;
   }
-  // Eject with a cross-shaped movement around the locked angles.
-  const double t = toSeconds(now - phase_start_);
-  if (t >= p_.eject_s || ext_.waterLitres() <= 0) {
-    ext_.pump(false);
-    return TaskStep::Succeeded;
-  }
-  static const Eigen::Vector2d cross[] = {{0, 0}, {1, 0}, {0, 0}, {-1, 0}, {0, 0}, {0, 1}, {0, 0}, {0, -1}};
-  const auto k = static_cast<std::size_t>(t / p_.cross_step_s) % 8;
-  cmd.mode = msgs::PanTiltCommand::Mode::Position;
-  cmd.pan = locked_angles_.x() + p_.cross_amplitude_rad * cross[k].x();
-  cmd.tilt = locked_angles_.y() + p_.cross_amplitude_rad * cross[k].y();
+  const Eigen::Vector2d e = p_.sight_px - fire->pixel;
+  cmd.mode = msgs::PanTiltCommand::Mode::Velocity;
+  cmd.pan = clampAbs(p_.gain_rad_s_per_px * e.x(), p_.max_rate_rad_s);    // fire to the left: pan left
+  cmd.tilt = clampAbs(-p_.gain_rad_s_per_px * e.y(), p_.max_rate_rad_s);  // fire below: tilt down
   ext_.panTilt(cmd);
+  const bool sighted = e.norm() <= p_.sight_tolerance_px;
+  if (!sighted) {
+    locked_ = 0;
+    phase_start_ = now;
+    return TaskStep::Running;
+  }
+  if (++locked_ < p_.lock_frames || !joints) return TaskStep::Running;
+  sight_joints_ = Eigen::Vector2d(joints->pan, joints->tilt);
+  if (phase_ == Phase::Look) {
+    if (toSeconds(now - phase_start_) < p_.look_settle_s) return TaskStep::Running;
+    wet_spots_ += view_.learnFromWetSpot("pan_tilt", target_);
+    ++shots_done_;
+  } else if (!dry_kept_ && p_.calibration_shots > 0) {
+    view_.rememberDryPlate("pan_tilt", target_);
+    dry_kept_ = true;
+  }
+  const auto aim = view_.aimJoints("pan_tilt", target_);
+  if (!aim) {
+    pump(false);
+    result.message = "ugv_water: the fire is out of the jet's reach from here";
+    return TaskStep::Aborted;
+  }
+  aim_ = *aim;
+  phase_ = Phase::Aim;
+  shot_s_ = 0;
   return TaskStep::Running;
 }
 
@@ -123,11 +179,12 @@ std::string UavWaterBehaviour::check(const FireExtinguishGoal&) {
   return {};
 }
 
-void UavWaterBehaviour::start(const FireExtinguishGoal&, Time now) {
+void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   phase_ = Phase::Confirm;
   phase_start_ = last_seen_ = now;
   locked_ = 0;
   water_start_ = ext_.waterLitres();
+  target_ = goal.fire_position;
   ext_.pump(false);
 }
 
@@ -141,11 +198,11 @@ void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_r
 }
 
 TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
-  const auto fire = view_.fire("front");
+  const auto fire = view_.fire("front", target_);
   feedback.fire_in_view = fire.has_value();
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
-  const LockOnZone& zone = is_indoor_ ? indoor_.zone : facade_.zone;
   const int lock_frames = is_indoor_ ? indoor_.lock_frames : facade_.lock_frames;
+  const char* name = is_indoor_ ? "uav_indoor_water" : "uav_facade_water";
   if (phase_ == Phase::Confirm) {
     if (fire) {
       phase_ = Phase::Centre;
@@ -166,35 +223,45 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       return TaskStep::Running;
     }
   }
-  if (!fire) {
-    command(now, Eigen::Vector3d::Zero(), 0);
-    locked_ = 0;
-    if (toSeconds(now - last_seen_) > (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) {
-      ext_.pump(false);
-      result.message = "the fire left the image";
-      return TaskStep::Aborted;
-    }
-    return TaskStep::Running;
-  }
-  last_seen_ = now;
-  const Eigen::Vector2d e = zone.center - fire->pixel;
-  if (is_indoor_) {
-    command(now, Eigen::Vector3d::Zero(), clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
-  } else {
-    // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
-    command(now, Eigen::Vector3d(0, clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
-  }
-  locked_ = zone.contains(fire->pixel) ? locked_ + 1 : 0;
-  if (phase_ == Phase::Centre && locked_ >= lock_frames) {
-    phase_ = Phase::Eject;
-    phase_start_ = now;
-    ext_.pump(true);
-  }
   if (phase_ == Phase::Eject && (toSeconds(now - phase_start_) >= (is_indoor_ ? indoor_.eject_s : facade_.eject_s) || ext_.waterLitres() <= 0)) {
     ext_.pump(false);
     command(now, Eigen::Vector3d::Zero(), 0);
     return TaskStep::Succeeded;
   }
+  if (!fire) {
+    command(now, Eigen::Vector3d::Zero(), 0);
+    ext_.pump(false);
+    locked_ = 0;
+    if (toSeconds(now - last_seen_) > (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) {
+      result.message = std::string(name) + ": the fire left the image";
+      return TaskStep::Aborted;
+    }
+    return TaskStep::Running;
+  }
+  last_seen_ = now;
+  const auto zone = view_.lockOnZone("front", target_);
+  if (!zone) {
+    ext_.pump(false);
+    command(now, Eigen::Vector3d::Zero(), 0);
+    result.message = std::string(name) + ": the fire is out of the jet's reach from here";
+    return TaskStep::Aborted;
+  }
+  const Eigen::Vector2d e = zone->center - fire->pixel;
+  if (is_indoor_) {
+    // Yaw centres it across; the height (z) puts it where the jet drops to at this distance.
+    command(now, Eigen::Vector3d(0, 0, clampAbs(indoor_.gain_m_s_per_px * e.y(), indoor_.max_climb_m_s)),
+            clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
+  } else {
+    // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
+    command(now, Eigen::Vector3d(0, clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
+  }
+  locked_ = zone->contains(fire->pixel) ? locked_ + 1 : 0;
+  if (phase_ == Phase::Centre && locked_ >= lock_frames) {
+    phase_ = Phase::Eject;
+    phase_start_ = now;
+  }
+  // While ejecting the pump runs only with the fire in the zone.
+  ext_.pump(phase_ == Phase::Eject && locked_ >= lock_frames);
   return TaskStep::Running;
 }
 
@@ -215,7 +282,7 @@ std::string UavBlanketBehaviour::check(const FireExtinguishGoal&) {
 void UavBlanketBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   goal_ = goal;
   phase_ = Phase::Confirm;
-  phase_start_ = now;
+  phase_start_ = last_seen_ = now;
   seen_during_pass_ = false;
 }
 
@@ -228,7 +295,7 @@ void UavBlanketBehaviour::command(Time now, const Eigen::Vector3d& v) {
 }
 
 TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
-  const auto fire = view_.fire("nadir");
+  const auto fire = view_.fire("nadir", goal_.fire_position);
   feedback.fire_in_view = fire.has_value();
   const double t = toSeconds(now - phase_start_);
   auto next = [&](Phase p) {
@@ -255,11 +322,16 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
         if (t > 5) return result.message = "uav_blanket: the fire left the image while centring", TaskStep::Aborted;
         return TaskStep::Running;
       }
-      phase_start_ = now;
+      phase_start_ = last_seen_ = now;
       command(now, centring(*fire));
       if ((fire->pixel - image_centre_).norm() < p_.centre_tolerance_px) next(Phase::Descend);
       return TaskStep::Running;
     case Phase::Descend: {
+      if (fire) last_seen_ = now;
+      if (toSeconds(now - last_seen_) > 3.0) {
+        command(now, Eigen::Vector3d::Zero());
+        return result.message = "uav_blanket: the fire left the image while descending", TaskStep::Aborted;
+      }
       const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
       Eigen::Vector3d v = fire ? centring(*fire) : Eigen::Vector3d::Zero();
       v.z() = clampAbs(dz, p_.max_speed_m_s);

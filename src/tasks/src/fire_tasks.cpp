@@ -5,10 +5,13 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "brigade/core/polyline.hpp"
+
 namespace brigade::tasks {
 
 std::string FireDetection3DTask::check(const FireDetection3DGoal& goal) {
   if (!(goal.duration_s > 0) || !std::isfinite(goal.duration_s)) return fmt::format("FireDetection3D: duration {} s must be positive", goal.duration_s);
+  if (!goal.near_path.empty() && !(goal.within_m > 0)) return fmt::format("FireDetection3D: within {} m must be positive", goal.within_m);
   return {};
 }
 
@@ -30,6 +33,7 @@ TaskStep FireDetection3DTask::step(Time now, FireDetection3DFeedback& feedback, 
   const msgs::FireDetection* best = nullptr;
   for (const auto& t : tracks) {
     if (goal_.kind != msgs::FireKind::Unknown && t.kind != goal_.kind) continue;
+    if (!goal_.near_path.empty() && closestOnPath(goal_.near_path, t.position).distance_m > goal_.within_m) continue;
     ++feedback.candidates;
     if (confirmed(t) && (!best || t.covariance.trace() < best->covariance.trace())) best = &t;
   }

@@ -16,82 +16,104 @@ MissionExecutor::MissionExecutor(comm::Bus& bus, std::string robot, MissionExecu
 
 MissionExecutor::~MissionExecutor() {
   *alive_ = false;
-  log_.reset();
+  for (auto& m : stack_) m->log.reset();
 }
+
+namespace {
+/// Preempts the running tasks (the leaves) and leaves the control nodes where they are, so the
+/// tree resumes at the same place.
+void suspendTree(bt::Tree& tree) {
+  for (const auto& n : tree.nodes())
+    if (n->children().empty() && n->status() == bt::NodeStatus::Running) n->haltNode();
+}
+}  // namespace
 
 bool MissionExecutor::onGoal(Server::HandlePtr h) {
   const msgs::MissionGoal& g = h->goal();
-  std::optional<bt::Tree> tree;
+  std::unique_ptr<Mission> mission;
   try {
     factory_.clearRegisteredBehaviorTrees();
     if (!g.tree_xml.empty()) factory_.registerBehaviorTreeFromText(g.tree_xml);
     else factory_.registerBehaviorTreeFromFile(g.tree_file);
-    tree.emplace(factory_.createTree(g.tree_id));
+    mission = std::make_unique<Mission>(factory_.createTree(g.tree_id));
+    for (const auto& [key, value] : g.inputs) mission->tree.rootBlackboard()->set(key, value);
   } catch (const Error& e) {
     // Not accepted (the paper's CANCELED); the reason goes to the log, the client sees REJECTED.
     logger("tasks")->warn("{}: mission not accepted: {}", robot_, e.what());
     return false;
   }
-  if (goal_) {
-    tree_->haltTree();
-    goal_->preempted(msgs::MissionResult{"HALTED", "preempted by a new mission"});
-  }
-  log_.reset();
-  tree_ = std::move(tree);
-  tree_->setClock(&clock_);
+  if (!stack_.empty()) suspendTree(stack_.back()->tree);
+  mission->tree.setClock(&clock_);
   if (!params_.log_dir.empty()) {
     std::filesystem::create_directories(params_.log_dir);
-    log_ = std::make_unique<bt::FileLogger>(*tree_, params_.log_dir / (robot_ + ".btlog"));
+    const std::string name = missions_ == 0 ? robot_ + ".btlog" : fmt::format("{}.{}.btlog", robot_, missions_ + 1);
+    mission->log = std::make_unique<bt::FileLogger>(mission->tree, params_.log_dir / name);
   }
-  goal_ = std::move(h);
-  ticks_ = 0;
+  ++missions_;
+  mission->goal = std::move(h);
+  stack_.push_back(std::move(mission));
   tick(++generation_);
   return true;
 }
 
 void MissionExecutor::onCancel(Server::HandlePtr h) {
-  if (h != goal_) return;
-  tree_->haltTree();
-  if (log_) log_->flush();
-  auto g = std::move(goal_);
-  goal_.reset();
-  ++generation_;
-  g->preempted(msgs::MissionResult{"HALTED", "stopped by " + g->client()});
+  for (std::size_t i = 0; i < stack_.size(); ++i) {
+    if (stack_[i]->goal != h) continue;
+    auto m = std::move(stack_[i]);
+    stack_.erase(stack_.begin() + static_cast<std::ptrdiff_t>(i));
+    m->tree.haltTree();
+    if (m->log) m->log->flush();
+    m->goal->preempted(msgs::MissionResult{"HALTED", "stopped by " + m->goal->client()});
+    if (i == stack_.size()) tick(++generation_);  // it was running: resume the one below, if any
+    return;
+  }
 }
 
 std::string MissionExecutor::runningNode() const {
   std::string deepest;
-  for (const auto& n : tree_->nodes())
+  for (const auto& n : stack_.back()->tree.nodes())
     if (n->status() == bt::NodeStatus::Running) deepest = n->name();  // creation order: later is deeper on the running branch
   return deepest;
 }
 
+void MissionExecutor::scheduleTick() {
+  bus_.callAfter(secondsToDuration(1.0 / params_.tick_hz), [this, generation = generation_, alive = alive_] {
+    if (*alive) tick(generation);
+  });
+}
+
+void MissionExecutor::finishTop() {
+  auto m = std::move(stack_.back());
+  stack_.pop_back();
+  if (m->log) m->log->flush();
+  ++generation_;
+  if (!stack_.empty()) scheduleTick();  // the suspended mission resumes at the next tick
+}
+
 void MissionExecutor::tick(std::uint64_t generation) {
-  if (generation != generation_ || !goal_) return;
+  if (generation != generation_ || stack_.empty()) return;
+  Mission& m = *stack_.back();
   bt::NodeStatus s;
   try {
-    s = tree_->tickOnce();
+    s = m.tree.tickOnce();
   } catch (const Error& e) {
-    tree_->haltTree();
-    auto g = std::move(goal_);
-    goal_.reset();
-    g->abort(msgs::MissionResult{"FAILURE", fmt::format("the tree threw: {}", e.what())});
+    m.tree.haltTree();
+    auto goal = m.goal;
+    finishTop();
+    goal->abort(msgs::MissionResult{"FAILURE", fmt::format("the tree threw: {}", e.what())});
     return;
   }
-  ++ticks_;
+  ++m.ticks;
   if (s == bt::NodeStatus::Running) {
-    goal_->publishFeedback(msgs::MissionFeedback{goal_->goal().tree_id, runningNode(), ticks_});
-    bus_.callAfter(secondsToDuration(1.0 / params_.tick_hz), [this, generation, alive = alive_] {
-      if (*alive) tick(generation);
-    });
+    m.goal->publishFeedback(msgs::MissionFeedback{m.goal->goal().tree_id, runningNode(), m.ticks});
+    scheduleTick();
     return;
   }
-  if (log_) log_->flush();
-  auto g = std::move(goal_);
-  goal_.reset();
+  auto goal = m.goal;
+  finishTop();
   const msgs::MissionResult r{std::string(bt::toString(s)), {}};
-  if (s == bt::NodeStatus::Success) g->succeed(r);
-  else g->abort(r);
+  if (s == bt::NodeStatus::Success) goal->succeed(r);
+  else goal->abort(r);
 }
 
 }  // namespace brigade::tasks

@@ -110,7 +110,10 @@ std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
 
 void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   goal_ = goal;
-  if (platform_.isUav()) uav_.setPath(planned_.points, goal.yaw);
+  if (platform_.isUav()) {
+    uav_.setPath(planned_.points, goal.yaw, goal.hold_yaw);
+    uav_.setSpeedLimit(goal.max_speed_m_s);
+  }
   else ugv_.setPath(planned_.points);
   last_step_ = last_progress_ = now;
   last_position_ = platform_.state().pose.translation();
@@ -169,6 +172,9 @@ bool FollowPathTask::startLeg(Time now, std::string& why) {
   GoToGoalGoal g;
   g.waypoint = goal_.waypoints[next_];
   g.tolerance_m = goal_.tolerance_m;
+  g.yaw = goal_.yaw;
+  g.hold_yaw = goal_.yaw.has_value() && next_ > 0;  // the way to the first waypoint is an approach
+  if (next_ > 0) g.max_speed_m_s = goal_.max_speed_m_s;
   why = go_to_.check(g);
   if (!why.empty()) return false;
   go_to_.start(g, now);
@@ -181,6 +187,7 @@ void FollowPathTask::start(const FollowPathGoal& goal, Time now) {
   GoToGoalGoal g;
   g.waypoint = goal_.waypoints.front();
   g.tolerance_m = goal_.tolerance_m;
+  g.yaw = goal_.yaw;  // reached at the first waypoint; held and slow from there on
   go_to_.start(g, now);  // check() planned the first leg
 }
 

@@ -250,12 +250,23 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
        }});
   addTask<FollowPathGoal, FollowPathFeedback, FollowPathResult>(
       f, "FollowPath",
-      {required(InputPort<Waypoints>("waypoints", "exploration path, \"x,y,z | x,y,z | ...\"")), InputPort<double>("tolerance", "0.5", "waypoint tolerance [m]")},
+      {required(InputPort<Waypoints>("waypoints", "exploration path, \"x,y,z | x,y,z | ...\"")), InputPort<double>("tolerance", "0.5", "waypoint tolerance [m]"),
+       InputPort<double>("yaw", "UAVs: heading to hold all along [rad] (default: along the path)"),
+       InputPort<double>("speed", "UAVs: horizontal speed limit [m/s] (default: the tracker's)")},
       "Visit the waypoints of an exploration path in order",
-      {c ? &c->follow_path : nullptr, [](TreeNode& n) { return FollowPathGoal{n.getInput<Waypoints>("waypoints").value(), n.getInput<double>("tolerance").value()}; }, {}});
+      {c ? &c->follow_path : nullptr,
+       [](TreeNode& n) {
+         FollowPathGoal g{n.getInput<Waypoints>("waypoints").value(), n.getInput<double>("tolerance").value(), std::nullopt, std::nullopt};
+         if (auto y = n.getInput<double>("yaw")) g.yaw = *y;
+         if (auto v = n.getInput<double>("speed")) g.max_speed_m_s = *v;
+         return g;
+       },
+       {}});
   addTask<FireDetection3DGoal, FireDetection3DFeedback, FireDetection3DResult>(
       f, "FireDetection3D",
       {InputPort<double>("duration", "60", "how long to look [s]"), InputPort<std::string>("kind", "any", "facade, indoor, outdoor or any"),
+       InputPort<Waypoints>("near", "only fires near this path count, \"x,y,z | x,y,z | ...\" (default: anywhere)"),
+       InputPort<double>("within", "4.0", "how near to the path [m]"),
        OutputPort<bool>("found", "whether a fire was confirmed"), OutputPort<Eigen::Vector3d>("fire_position", "the fire in the map frame")},
       "Detect a fire with the thermal cameras and LIDAR ranging; succeeds when one is confirmed or the time is up",
       {c ? &c->fire_detection : nullptr,
@@ -265,6 +276,8 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
          const std::string k = n.getInput<std::string>("kind").value();
          g.kind = k == "facade" ? msgs::FireKind::Facade : k == "indoor" ? msgs::FireKind::Indoor : k == "outdoor" ? msgs::FireKind::Outdoor : msgs::FireKind::Unknown;
          if (k != "facade" && k != "indoor" && k != "outdoor" && k != "any") throw Error(fmt::format("kind='{}' is not facade, indoor, outdoor or any", k));
+         if (auto p = n.getInput<Waypoints>("near")) g.near_path = *p;
+         g.within_m = n.getInput<double>("within").value();
          return g;
        },
        [](TreeNode& n, const FireDetection3DResult& r) {

@@ -40,7 +40,33 @@ struct World : Platform, ThermalFireView, Extinguisher {
   void sendFlightMode(msgs::FlightModeCommand::Action) override {}
 
   // ThermalFireView: project the fire through the named camera.
-  std::optional<FireInImage> fire(const std::string& camera) const override {
+  LockOnZone zone{{160, 120}, {12, 10}};  ///< where this world's jet hits (the robot computes it)
+  // The UGV's hose: thrown `lob` above the fire's direction, off by `hose_error` (pan, tilt) from
+  // what the robot believes until a wet spot teaches it `correction`.
+  Eigen::Vector2d lob{0.0, -0.3}, hose_error{0.07, 0.035}, correction{0, 0};
+  Eigen::Vector2d fireJoints() const {
+    const Eigen::Vector3d rel = fire_at - position;
+    return {std::atan2(rel.y(), rel.x()), -std::atan2(rel.z(), rel.head<2>().norm())};
+  }
+  /// Whether the water lands in the opening with the unit where it is now.
+  bool hoseOnTarget() const { return (Eigen::Vector2d(pan, tilt) + hose_error - (fireJoints() + lob)).cwiseAbs().maxCoeff() < 0.03; }
+  std::optional<Eigen::Vector2d> aimJoints(const std::string&, const Eigen::Vector3d&) const override {
+    return fireJoints() + lob + correction;
+  }
+  bool dry_kept = false;
+  void rememberDryPlate(const std::string&, const Eigen::Vector3d&) override { dry_kept = true; }
+  bool learnFromWetSpot(const std::string&, const Eigen::Vector3d&) override {
+    if (!dry_kept || (correction + hose_error).norm() < 1e-9) return false;  // it hit: no wet spot
+    correction = -hose_error;
+    return true;
+  }
+  bool reachable = true;
+  bool blind = false;  ///< the camera sees nothing (the fire is lost)
+  std::optional<LockOnZone> lockOnZone(const std::string&, const Eigen::Vector3d&) const override {
+    return reachable ? std::optional<LockOnZone>(zone) : std::nullopt;
+  }
+  std::optional<FireInImage> fire(const std::string& camera, const std::optional<Eigen::Vector3d>&) const override {
+    if (blind) return std::nullopt;
     const Eigen::Matrix3d body = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d rel = body.transpose() * (fire_at - position);  // in body axes
     double depth = 0, right = 0, down = 0;
@@ -119,8 +145,8 @@ TEST(Extinguish, FacadeWaterServoesInBodyYZAndPumps) {
   FireExtinguishResult r;
   int pumping_outside_zone = 0;
   const TaskStep s = run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 60, r, [&] {
-    const auto f = w.fire("front");
-    if (w.pump_on && f && !LockOnZone{}.contains(f->pixel)) ++pumping_outside_zone;
+    const auto f = w.fire("front", w.fire_at);
+    if (w.pump_on && f && !w.zone.contains(f->pixel)) ++pumping_outside_zone;
   });
   EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
   EXPECT_NEAR(r.water_used_l, 0.017 * 20, 0.02);
@@ -134,7 +160,7 @@ TEST(Extinguish, FacadeWaterConfirmsWithASquareWhenTheFireIsNotInView) {
   World w;
   w.fire_at = Eigen::Vector3d(2.5, 1.1, 3.0);  // outside the 32 deg view (0.72 m each side at 2.5 m) at first
   w.position = Eigen::Vector3d(0, 0, 3.0);
-  ASSERT_FALSE(w.fire("front"));
+  ASSERT_FALSE(w.fire("front", w.fire_at));
   UavServoParams p;
   p.eject_s = 5;
   p.confirm_leg_s = 4;
@@ -178,26 +204,95 @@ TEST(Extinguish, BlanketUnrollsBehindAndDropsPastTheFire) {
   EXPECT_GT(w.position.z(), 4.5 - 1.5);  // climbed away
 }
 
-TEST(Extinguish, UgvScansCentresAndPumpsInACross) {
+TEST(Extinguish, UgvSightsAimsCalibratesOnTheWetSpotAndPumpsItsAllotment) {
   World w;
   w.uav = false;
-  w.fire_at = Eigen::Vector3d(2.0, 0.8, 0.2);
-  w.position = Eigen::Vector3d(0, 0, 0.8);
+  w.water = 3.0;  // SIAR's tank: three fires' worth
+  w.fire_at = Eigen::Vector3d(2.0, 0.8, 1.0);
+  w.position = Eigen::Vector3d(0, 0, 0.9);
   UgvWaterParams p;
   UgvWaterBehaviour b(w, w, p);
   FireExtinguishResult r;
-  double min_pan = 1e9, max_pan = -1e9;
-  const TaskStep s = run(b, w, {ExtinguishVariant::UgvWater, w.fire_at}, 120, r, [&] {
-    if (w.pump_on) min_pan = std::min(min_pan, w.pan), max_pan = std::max(max_pan, w.pan);
+  double on_target_l = 0, pumped_off_aim = 0;
+  const TaskStep s = run(b, w, {ExtinguishVariant::UgvWater, w.fire_at}, 150, r, [&] {
+    if (!w.pump_on) return;
+    if (w.hoseOnTarget()) on_target_l += 0.017 * 0.05;
+    const auto aim = w.aimJoints("pan_tilt", w.fire_at);
+    if ((Eigen::Vector2d(w.pan, w.tilt) - *aim).cwiseAbs().maxCoeff() > p.aim_tolerance_rad + 0.03) pumped_off_aim += 0.05;
   });
   EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
-  EXPECT_NEAR(r.water_used_l, 0.017 * 60, 0.03);  // the paper's 60 s
-  EXPECT_NEAR(max_pan - min_pan, 2 * p.cross_amplitude_rad, 0.02);
-  EXPECT_NEAR(0.5 * (max_pan + min_pan), std::atan2(0.8, 2.0), 0.05);
+  EXPECT_LE(r.water_used_l, p.max_water_l + 1e-9);  // 17 ml/s for 60 s would be 1.02 L
+  EXPECT_GT(r.water_used_l, 0.97);
+  EXPECT_EQ(b.wetSpotsFound(), 1);  // the first shot missed and taught the correction; the second hit
+  EXPECT_GT(on_target_l, 0.9);
+  EXPECT_NEAR(pumped_off_aim, 0.0, 0.11);
+  EXPECT_FALSE(w.pump_on);
+  // Without calibration shots the same hose misses the whole time.
+  World blind = w;
+  blind.water = 3.0;
+  blind.correction = Eigen::Vector2d::Zero();
+  blind.pan = blind.tilt = 0;
+  UgvWaterParams no_cal = p;
+  no_cal.calibration_shots = 0;
+  UgvWaterBehaviour b2(blind, blind, no_cal);
+  FireExtinguishResult r2;
+  double missed_on_target = 0;
+  EXPECT_EQ(run(b2, blind, {ExtinguishVariant::UgvWater, blind.fire_at}, 150, r2, [&] { missed_on_target += blind.pump_on && blind.hoseOnTarget(); }), TaskStep::Succeeded);
+  EXPECT_EQ(missed_on_target, 0);
   World empty = w;
   empty.water = 0;
   UgvWaterBehaviour dry(empty, empty);
   EXPECT_NE(dry.check({ExtinguishVariant::UgvWater, w.fire_at}).find("empty"), std::string::npos);
+}
+
+TEST(Extinguish, PumpStopsWhenTheFireLeavesTheZoneAndResumesWhenBack) {
+  World w;
+  w.fire_at = Eigen::Vector3d(2.5, 0.0, 3.0);
+  w.position = Eigen::Vector3d(0, 0, 3.0);
+  UavServoParams p;
+  p.eject_s = 30;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  int step = 0, pumped_before = 0, pumped_while_out = 0, pumped_after = 0;
+  const TaskStep s = run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 60, r, [&] {
+    ++step;
+    if (step == 100) w.fire_at.y() += 0.6;  // the fire jumps out of the zone (a gust moves the UAV)
+    const auto f = w.fire("front", w.fire_at);
+    const bool in_zone = f && w.zone.contains(f->pixel);
+    if (step < 100) pumped_before += w.pump_on;
+    if (!in_zone && step > 100) pumped_while_out += w.pump_on;  // from the step that saw it out
+    if (step > 200) pumped_after += w.pump_on;
+  });
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_GT(pumped_before, 0);
+  EXPECT_EQ(pumped_while_out, 0);
+  EXPECT_GT(pumped_after, 0);  // the servo brought it back and pumping resumed
+}
+
+TEST(Extinguish, OutOfReachAndLostFiresAbortWithThePumpOff) {
+  World w;
+  w.fire_at = Eigen::Vector3d(2.5, 0.0, 3.0);
+  w.position = Eigen::Vector3d(0, 0, 3.0);
+  w.reachable = false;
+  UavWaterBehaviour far(w, w, w, UavServoParams{});
+  FireExtinguishResult r;
+  EXPECT_EQ(run(far, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 10, r), TaskStep::Aborted);
+  EXPECT_NE(r.message.find("reach"), std::string::npos);
+  EXPECT_FALSE(w.pump_on);
+  // A blanket attack whose fire disappears while descending stops and keeps its blanket.
+  World b;
+  b.fire_at = Eigen::Vector3d(0.3, 0.0, 0.0);
+  b.position = Eigen::Vector3d(0, 0, 5.0);
+  UavBlanketBehaviour blanket(b, b, b);
+  FireExtinguishResult rb;
+  int step = 0;
+  const TaskStep s = run(blanket, b, {ExtinguishVariant::UavBlanket, b.fire_at}, 60, rb, [&] {
+    if (++step == 60) b.blind = true;
+  });
+  EXPECT_EQ(s, TaskStep::Aborted);
+  EXPECT_NE(rb.message.find("left the image"), std::string::npos) << rb.message;
+  EXPECT_TRUE(b.magnet_log.empty());
+  EXPECT_TRUE(b.cmd.linear.isZero());
 }
 
 }  // namespace
@@ -207,8 +302,8 @@ namespace brigade::tasks {
 namespace {
 
 TEST(ExtinguishParams, ReadFromYamlWithRangesChecked) {
-  const auto p = readParams<UavServoParams>(parseYamlText("zone: {center_px: [160, 110], half_size_px: [8, 8]}\neject_s: 30\n", "facade.yaml"), "facade.yaml");
-  EXPECT_DOUBLE_EQ(p.zone.center.y(), 110);
+  const auto p = readParams<UavServoParams>(parseYamlText("lock_frames: 4\neject_s: 30\n", "facade.yaml"), "facade.yaml");
+  EXPECT_EQ(p.lock_frames, 4);
   EXPECT_DOUBLE_EQ(p.eject_s, 30);
   EXPECT_THROW(readParams<UavServoParams>(parseYamlText("eject_s: -1\n", "bad.yaml"), "bad.yaml"), ParamError);
   EXPECT_THROW(readParams<BlanketParams>(parseYamlText("release_hieght_m: 2\n", "typo.yaml"), "typo.yaml"), ParamError);

@@ -26,7 +26,9 @@ msgs::FireDetection fire(msgs::FireKind kind, double std_m, std::uint32_t obs, E
 TEST(FireDetection3D, ConfirmsTheRightKindOrGivesUpInTime) {
   FakeTracks src;
   FireDetection3DTask task(src);
-  FireDetection3DGoal goal{10.0, msgs::FireKind::Facade};
+  FireDetection3DGoal goal;
+  goal.duration_s = 10.0;
+  goal.kind = msgs::FireKind::Facade;
   ASSERT_EQ(task.check(goal), "");
   Time now;
   task.start(goal, now);
@@ -48,7 +50,9 @@ TEST(FireDetection3D, ConfirmsTheRightKindOrGivesUpInTime) {
   EXPECT_EQ(task.step(now + secondsToDuration(9.9), f, none), TaskStep::Running);
   EXPECT_EQ(task.step(now + secondsToDuration(10), f, none), TaskStep::Succeeded);
   EXPECT_FALSE(none.found);
-  EXPECT_NE(task.check({0.0, msgs::FireKind::Unknown}), "");
+  FireDetection3DGoal no_time;
+  no_time.duration_s = 0.0;
+  EXPECT_NE(task.check(no_time), "");
 }
 
 struct CountingBehaviour : ExtinguishBehaviour {

@@ -2,8 +2,12 @@
 // Helpers shared by the tests: the reference data folder (tests skip when it is absent) and
 // self-cleaning temporary folders.
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -56,6 +60,18 @@ inline std::filesystem::path writeArenaScenario(const TempDir& dir, const std::v
   return dir / "scenario.yaml";
 }
 #endif
+
+/// Runs a shell command line; its stdout (and stderr with `with_stderr`) goes to `out`. Returns
+/// the exit code.
+inline int runCommand(const std::string& command_line, std::string& out, bool with_stderr = false) {
+  const std::string cmd = command_line + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  char buffer[4096];
+  out.clear();
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe.get())) out.append(buffer, n);
+  const int status = pclose(pipe.release());
+  return WEXITSTATUS(status);
+}
 
 }  // namespace brigade::testing
 

@@ -53,6 +53,8 @@ class InProcessNetwork final : public Transport {
   void drain(std::size_t max_events = 10'000'000);
   std::size_t pendingEvents() const { return queue_.size(); }
   std::optional<Time> nextEventTime() const;
+  /// The topics `host` subscribes to now, sorted, each once (what a robot-side node listens to).
+  std::vector<std::string> subscribedTopics(const HostId& host) const;
 
   const NetworkStatistics& statistics() const { return stats_; }
   const SimClock& clock() const { return clock_; }

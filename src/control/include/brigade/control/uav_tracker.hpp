@@ -43,8 +43,11 @@ struct UavTrackerParams {
 class UavTracker {
  public:
   explicit UavTracker(UavTrackerParams params = {}) : params_(params) {}
-  /// A new path in the world frame, and optionally the heading to hold (or reach at the goal).
-  void setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading = std::nullopt);
+  /// A new path in the world frame, and optionally the heading to reach at the goal, or with
+  /// `hold_heading` to keep all along (a facade sweep keeps its camera on the wall).
+  void setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading = std::nullopt, bool hold_heading = false);
+  /// A lower horizontal speed limit for this path (a sweep slow enough for the thermal camera).
+  void setSpeedLimit(std::optional<double> max_horizontal_m_s) { speed_limit_ = max_horizontal_m_s; }
   /// The world-frame velocity command for the current pose; `dt` is the time since the last call
   /// (for the acceleration limit).
   TrackerOutput compute(const Pose3& pose, double dt, Time stamp);
@@ -54,6 +57,8 @@ class UavTracker {
   UavTrackerParams params_;
   std::vector<Eigen::Vector3d> path_;
   std::optional<double> heading_;
+  bool hold_heading_ = false;
+  std::optional<double> speed_limit_;
   std::size_t progress_ = 0;
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
 };

@@ -39,6 +39,9 @@ Pose3 makePose(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rot
 /// The pose with roll and pitch removed (same position and yaw), as a 4-DoF localizer sees it.
 Pose3 yawOnly(const Pose3& pose);
 
+/// The pose a share `s` (0..1) of the way from `a` to `b`: linear in position, slerp in rotation.
+Pose3 interpolatePose(const Pose3& a, const Pose3& b, double s);
+
 /// Weighted mean of angles on the circle (atan2 of the mean sine and cosine); weights may be
 /// empty (equal weights). Returns 0 when the angles cancel out exactly.
 double circularMean(std::span<const double> angles, std::span<const double> weights = {});

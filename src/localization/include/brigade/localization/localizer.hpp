@@ -48,6 +48,7 @@ PreparedScan prepareScan(const msgs::PointCloud& cloud, double roll, double pitc
 /// What one step of the filter receives. Optional sensors are absent when not available.
 struct StepInput {
   Eigen::Isometry3d odom = Eigen::Isometry3d::Identity();  ///< odometry pose (odom frame)
+  bool odom_reliable = true;  ///< false: some odometry estimate since the last update was degenerate
   const msgs::PointCloud* scan = nullptr;                   ///< robot frame
   double roll = 0, pitch = 0;                               ///< from the IMU
   double time_s = 0;                                        ///< for the GPS bias window
@@ -96,7 +97,8 @@ class Localizer {
 
   // The parts of a step, exposed for the CLI, tests and benchmarks.
   /// The paper's prediction for an increment in the (levelled) robot frame.
-  void predict(double dx, double dy, double dz, double dyaw);
+  /// `noise_scale` widens every deviation (an unreliable odometry increment).
+  void predict(double dx, double dy, double dz, double dyaw, double noise_scale = 1.0);
   /// Fixed-deviation noise only (a static robot, the CLI's iterations), scaled by `scale`.
   void jitter(double scale);
   /// Scores every particle against the scan: mean likelihood over the points, 0..1. Parallel,
@@ -140,6 +142,7 @@ class Localizer {
   LocalizerParams params_;
   RandomStream stream_;
   std::uint64_t draw_ = 0;  ///< counts random phases: each one draws from its own child stream
+  int altimeter_disagreements_ = 0;  ///< resamplings in a row with the cloud far off the altimeter
 
   std::vector<double> x_, y_, z_, yaw_, w_, score_;
   bool initialized_ = false;

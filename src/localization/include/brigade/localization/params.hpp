@@ -62,12 +62,22 @@ struct LocalizerParams {
   /// half a map cell, so the arena's 0.2 m map needs 0.1 m.
   double sigma_m = 0.1;
   MotionNoiseParams motion;
+  /// Every prediction deviation is widened by this when the odometry flagged a degenerate
+  /// estimate since the last update (LOAM's `reliable`). Off (1) by default: 3 made the bench's
+  /// LOAM flight worse (its z runaway peaked at 0.82 m instead of 0.61 m).
+  double unreliable_odometry_noise_scale = 1.0;
   GpsParams gps;
   double altimeter_sigma_m = 0.05;  ///< spread of z drawn at resampling around surface + range
   /// Particles whose z is redrawn from the altimeter at each resampling (the paper: all). Fewer
   /// keep the LIDAR's z, which is finer than the altimeter's noise, while the redrawn ones still
   /// pull the cloud to the right height above whatever is below.
   double altimeter_redraw_fraction = 0.2;
+  /// When the converged cloud's mean z is this far from the altimeter's (the surface under it
+  /// plus the range) for `altimeter_disagreement_updates` resamplings in a row, every particle is
+  /// redrawn, as the paper does: an odometry whose z runs away (LOAM high over the roof)
+  /// outpaces the redrawn fraction; a lone reading off an edge or clutter does not count [m].
+  double altimeter_disagreement_m = 0.3;
+  int altimeter_disagreement_updates = 5;
   /// Height below the particle searched for the surface the altimeter sees [m].
   double altimeter_max_range_m = 40.0;
   /// The compass's spatial distortion (up to about 0.05 rad) is not noise: its sigma must cover
@@ -77,6 +87,9 @@ struct LocalizerParams {
   double compass_redraw_fraction = 0.05;
   bool ugv = false;            ///< ground robot: tiny z dispersion, no altimeter
   double ugv_n_z_m = 0.002;
+  /// A robot's base_link on the ground (a UGV always, a UAV before take-off) is inside the
+  /// floor's cell: the "inside a wall" test looks this far above it instead [m].
+  double body_check_height_m = 0.4;
   /// Scan preparation: points closer than this are the robot itself; the rest is thinned on a
   /// voxel grid, then evenly to at most `max_scan_points`.
   double min_range_m = 0.5;
@@ -102,6 +115,10 @@ struct LocalizerParams {
   std::string baseline = "brigade";
   /// Worker threads for the weighting (0: TBB's default); results do not depend on it.
   int threads = 0;
+  /// Which of the extra sensors the Bus node feeds the filter (a bench switches them off).
+  bool use_altimeter = true;
+  bool use_compass = true;
+  bool use_gps = true;
 
   void visit(ParamVisitor& v) {
     v.value("particles", particles, "number of particles", {.min = 1, .max = 10000000});
@@ -109,14 +126,18 @@ struct LocalizerParams {
     v.value("update_rotation_rad", update_rotation_rad, "update after this much rotation [rad]", {.min = 0.0});
     v.value("sigma_m", sigma_m, "likelihood grid sigma (>= half a map cell) [m]", positive<double>());
     v.group("motion", motion, "prediction model");
+    v.value("unreliable_odometry_noise_scale", unreliable_odometry_noise_scale, "prediction deviations' factor after a degenerate odometry estimate", {.min = 1.0, .max = 100.0});
     v.group("gps", gps, "GPS weight and gate");
     v.value("altimeter_sigma_m", altimeter_sigma_m, "z spread drawn around surface + altimeter range [m]", positive<double>());
     v.value("altimeter_redraw_fraction", altimeter_redraw_fraction, "particles redrawn from the altimeter at resampling", {.min = 0.0, .max = 1.0});
+    v.value("altimeter_disagreement_m", altimeter_disagreement_m, "cloud-to-altimeter z gap above which all particles are redrawn [m]", positive<double>());
+    v.value("altimeter_disagreement_updates", altimeter_disagreement_updates, "resamplings in a row past that gap before all are redrawn", {.min = 1});
     v.value("altimeter_max_range_m", altimeter_max_range_m, "deepest surface searched below a particle [m]", positive<double>());
     v.value("compass_sigma_rad", compass_sigma_rad, "compass yaw sigma, covering its distortion [rad]", positive<double>());
     v.value("compass_redraw_fraction", compass_redraw_fraction, "particles redrawn from the compass at resampling", {.min = 0.0, .max = 1.0});
     v.value("ugv", ugv, "ground robot mode (tiny z dispersion)");
     v.value("ugv_n_z_m", ugv_n_z_m, "z deviation per update in UGV mode [m]", {.min = 0.0, .max = 1.0});
+    v.value("body_check_height_m", body_check_height_m, "height above base_link tested for being inside a wall [m]", {.min = 0.0, .max = 2.0});
     v.value("min_range_m", min_range_m, "closer scan points are dropped [m]", {.min = 0.0});
     v.value("max_range_m", max_range_m, "farther scan points are dropped [m]", positive<double>());
     v.value("scan_voxel_m", scan_voxel_m, "voxel size of the scan thinning (0: none) [m]", {.min = 0.0});
@@ -131,6 +152,9 @@ struct LocalizerParams {
     v.value("global_particles", global_particles, "particles of a global (re-)localization", {.min = 1, .max = 10000000});
     v.choice("baseline", baseline, "filter variant", {"brigade", "mcl3d"});
     v.value("threads", threads, "weighting threads (0: default)", {.min = 0, .max = 1024});
+    v.value("use_altimeter", use_altimeter, "feed the altimeter to the filter");
+    v.value("use_compass", use_compass, "feed the compass yaw to the filter");
+    v.value("use_gps", use_gps, "feed the GPS fixes to the filter");
     v.check(uncertain_score >= lost_score, "uncertain_score", "must be at least lost_score");
     v.check(max_range_m > min_range_m, "max_range_m", "must exceed min_range_m");
   }

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -39,6 +41,35 @@ struct RobotState {
   bool has_blanket = false;
   std::string mission;       ///< name of the running tree, empty when idle
   std::string active_task;   ///< the task node now running
+  /// Sensors alive and localization converged: the robot may start its mission.
+  bool ready = false;
+  std::string not_ready_because;  ///< what readiness waits for, empty when ready
+};
+
+/// What the station relays to every robot about the team (robots' last states, fires reported).
+struct TeamState {
+  Header header;
+  std::vector<RobotState> robots;
+  std::vector<FireDetection> fires;
+};
+
+/// The station's separation order: hold (keep clear of `keep_clear_of`, hovering or backing off)
+/// until released.
+struct HoldCommand {
+  Header header;
+  std::string robot;
+  bool hold = true;
+  std::string keep_clear_of;  ///< the UAV it must not approach
+};
+
+/// One atomic task's life on a robot, as its task server saw it (the run's timeline).
+struct TaskEvent {
+  Header header;
+  std::string robot;
+  std::string task;  ///< take_off, land, go_to_goal, follow_path, fire_detection_3d, fire_extinguish
+  enum class Kind : std::uint8_t { Started, Succeeded, Aborted, Preempted, Rejected };
+  Kind kind = Kind::Started;
+  std::string message;
 };
 
 /// An order from the station to one robot's mission-execution service.
@@ -57,6 +88,9 @@ struct MissionGoal {
   std::string tree_file;  ///< BehaviorTree.CPP v4 XML (or tree_xml, when set)
   std::string tree_xml;
   std::string tree_id;    ///< empty: the file's main_tree_to_execute
+  /// Entries set on the tree's root blackboard before the first tick (key, value as text),
+  /// e.g. {"home", "-4;-12;4"}, {"fire", "6;-8;0"}: the team file's points, a re-tasked fire.
+  std::vector<std::pair<std::string, std::string>> inputs;
 };
 struct MissionFeedback {
   std::string tree_id;

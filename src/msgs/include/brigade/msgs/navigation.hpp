@@ -67,6 +67,15 @@ struct FlightModeCommand {
   Action action = Action::TakeOff;
 };
 
+/// The autopilot's flight state, as DJI's SDK reports it (flight_status / display_mode): the
+/// robot learns it is airborne from its autopilot, not from its own pose estimate.
+struct FlightStatus {
+  Header header;
+  enum class Mode : std::uint8_t { OnGround, TakingOff, InAir, Landing };
+  Mode mode = Mode::OnGround;
+  bool airborne() const { return mode != Mode::OnGround; }
+};
+
 struct PumpCommand {
   Header header;
   bool on = false;

@@ -9,18 +9,29 @@
 #include <Eigen/Core>
 
 #include "brigade/comm/compute_stage.hpp"
+#include "brigade/control/pure_pursuit.hpp"
+#include "brigade/control/uav_tracker.hpp"
 #include "brigade/core/angles.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/localization/params.hpp"
 #include "brigade/odometry/params.hpp"
+#include "brigade/planning/global_planner.hpp"
+#include "brigade/robot/jet_model.hpp"
+#include "brigade/robot/mounting.hpp"
+#include "brigade/tasks/motion_tasks.hpp"
 
 namespace brigade::robot {
 
-/// A sensor's pose on the body (base_link): position, then Z-Y-X roll/pitch/yaw in degrees.
-struct Mounting {
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  Eigen::Vector3d roll_pitch_yaw_deg = Eigen::Vector3d::Zero();
-  Pose3 pose() const;
+/// How the robot moves on the prior map: the planning grid, the global planner, the trackers.
+struct NavigationParams {
+  /// The prior map resampled for planning: 0.2 m cells make the 3D search over the arena slow.
+  double resolution_m = 0.4;
+  double inflation_m = 0.8;                        ///< robot radius plus margin [m]
+  std::vector<double> floor_slice_m{0.2, 1.0};     ///< UGV: heights of the floor slice it plans on [m]
+  planning::GlobalPlannerParams planner;
+  control::UavTrackerParams uav_tracker;
+  control::PurePursuitParams ugv_tracker;
+  tasks::MotionTaskParams motion;
   void visit(ParamVisitor& v);
 };
 
@@ -37,6 +48,8 @@ struct OnboardConfig {
   localization::LocalizerParams localization;  ///< map-based MCL (a UGV runs it in UGV mode)
   /// What one filter update costs on the robot's computer.
   comm::ComputeLatency localization_compute{.mean_ms = 8.0, .jitter_ms = 2.0, .min_ms = 3.0};
+  NavigationParams navigation;
+  FireOnboardConfig fire;  ///< thermal cameras, pan & tilt unit, nozzle and jet model, perception
   void visit(ParamVisitor& v);
 };
 

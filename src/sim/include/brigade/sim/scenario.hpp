@@ -11,6 +11,7 @@
 #include "brigade/sim/arena.hpp"
 #include "brigade/sim/blanket.hpp"
 #include "brigade/sim/fires.hpp"
+#include "brigade/sim/hot_objects.hpp"
 #include "brigade/sim/lidar.hpp"
 #include "brigade/sim/pan_tilt.hpp"
 #include "brigade/sim/sensor_models.hpp"
@@ -88,10 +89,83 @@ struct WindSpec {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   double gust_stddev = 1.0;          ///< m/s
   double gust_time_constant_s = 3.0;
+  /// Under a slab or roof (a UAV through a window, the UGV indoors) only this share of the gust
+  /// reaches a vehicle: draughts through the openings, not the open-field wind.
+  double sheltered_gust_fraction = 0.2;
   void visit(ParamVisitor& v) {
     v.value("mean", mean, "mean wind [m/s, ENU]");
     v.value("gust_stddev", gust_stddev, "gust standard deviation [m/s] (gusts reach about 3 sigma)", {.min = 0.0, .max = 10.0});
     v.value("gust_time_constant_s", gust_time_constant_s, "correlation time of gusts [s]", positive<double>());
+    v.value("sheltered_gust_fraction", sheltered_gust_fraction, "share of the gust felt under a slab or roof", {.min = 0.0, .max = 1.0});
+  }
+};
+
+/// A window of simulated time in which the Bus drops messages: every link to and from `host`,
+/// or only the link between `host` and `peer` (both directions).
+struct CommOutageSpec {
+  double start_s = 0.0;
+  double duration_s = 60.0;
+  std::string host = "station";
+  std::string peer;  ///< empty: every other host
+  void visit(ParamVisitor& v) {
+    v.value("start_s", start_s, "start [s of simulated time]", {.min = 0.0});
+    v.value("duration_s", duration_s, "length [s]", positive<double>());
+    v.value("host", host, "host cut off: a robot's name or 'station'");
+    v.value("peer", peer, "only the link between host and this host (default: every link of host)");
+  }
+};
+
+/// One mount's true pose against the robot's own configuration: the simulator applies it, the
+/// robot does not know it (the cause of the paper's 350 ml: a misaligned hose).
+struct MountErrorSpec {
+  std::string camera;     ///< in a camera list: which camera
+  double pan_deg = 0.0;   ///< about its z (left positive)
+  double tilt_deg = 0.0;  ///< about its y (down positive, as the pan & tilt unit)
+  double roll_deg = 0.0;  ///< about its x (the jet's or the view's axis)
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< position error [m]
+  void visit(ParamVisitor& v) {
+    v.value("camera", camera, "camera name (in cameras)");
+    v.value("pan_deg", pan_deg, "pan error [deg]", {.min = -45.0, .max = 45.0});
+    v.value("tilt_deg", tilt_deg, "tilt error [deg]", {.min = -45.0, .max = 45.0});
+    v.value("roll_deg", roll_deg, "roll error [deg]", {.min = -45.0, .max = 45.0});
+    v.value("offset", offset, "position error [m]");
+    v.check(offset.norm() <= 0.5, "offset", "a mounting error beyond 0.5 m is not an error but another robot");
+  }
+  /// The true pose is the configured one times this, in the nozzle's or camera's own frame
+  /// (offset, then pan, tilt, roll).
+  Pose3 pose() const {
+    Pose3 p = Pose3::Identity();
+    p.translation() = offset;
+    p.linear() = rotationFromRollPitchYaw(roll_deg * kPi / 180.0, tilt_deg * kPi / 180.0, pan_deg * kPi / 180.0);
+    return p;
+  }
+};
+
+/// A robot's mounting errors: its nozzle (SIAR: against the camera on the same pan & tilt head,
+/// so the water lands off where the camera centre looks) and its cameras.
+struct MountingErrorSpec {
+  std::string robot;
+  MountErrorSpec nozzle;
+  std::vector<MountErrorSpec> cameras;
+  void visit(ParamVisitor& v) {
+    v.value("robot", robot, "robot name");
+    v.group("nozzle", nozzle, "true nozzle pose against the configured one");
+    v.list("cameras", cameras, "true camera poses against the configured ones");
+  }
+};
+
+/// Water cooling a hot plate where it lands, as a real thermal camera sees it; the spot fades back
+/// (a cell holds at most three films, the rest runs off, so a soaked spot reheats within a minute).
+struct WetSpotParams {
+  int cells = 24;            ///< grid per plate side
+  double soak_mm = 0.1;      ///< a film this thick cools a cell 63 % of the way to the water
+  double water_celsius = 30.0;
+  double fade_time_s = 20.0;  ///< time constant of the plate reheating
+  void visit(ParamVisitor& v) {
+    v.value("cells", cells, "grid cells per plate side", {.min = 2, .max = 256});
+    v.value("soak_mm", soak_mm, "water film that cools a cell 63 % of the way [mm]", positive<double>());
+    v.value("water_celsius", water_celsius, "temperature of the water [deg C]", {.min = -10.0, .max = 100.0});
+    v.value("fade_time_s", fade_time_s, "reheating time constant [s]", positive<double>());
   }
 };
 
@@ -159,6 +233,11 @@ struct ScenarioSpec {
   RandomClutterSpec random_clutter;
   ZoneSpec takeoff_zone;
   std::vector<ResetSpec> resets;
+  SunSpec sun;
+  std::vector<HotObjectSpec> hot_objects;
+  WetSpotParams wet_spots;
+  std::vector<CommOutageSpec> comm_outages;
+  std::vector<MountingErrorSpec> mounting_errors;
   void visit(ParamVisitor& v) {
     v.value("name", name, "scenario name");
     v.value("arena", arena, "arena description, relative to this file");
@@ -178,6 +257,11 @@ struct ScenarioSpec {
     v.group("random_clutter", random_clutter, "per-trial boxes drawn from the seed");
     v.group("takeoff_zone", takeoff_zone, "the shared take-off zone every UAV starts in (empty: anywhere)");
     v.list("resets", resets, "resets called during the trial");
+    v.group("sun", sun, "where the sun is (glints)");
+    v.list("hot_objects", hot_objects, "hot things that are not fires (thermal cameras only: not scored, not in the prior map)");
+    v.group("wet_spots", wet_spots, "water cooling the plates it lands on");
+    v.list("comm_outages", comm_outages, "windows in which the Bus drops messages (applyCommOutages)");
+    v.list("mounting_errors", mounting_errors, "true mounts against the robots' configuration (simulator only)");
   }
 };
 
@@ -186,6 +270,7 @@ struct Scenario {
   ScenarioSpec spec;
   World world;
   std::vector<Fire> fires;
+  std::vector<HotObject> hot_objects;
 };
 
 struct ScenarioLoadOptions {

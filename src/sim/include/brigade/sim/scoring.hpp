@@ -13,12 +13,21 @@ namespace brigade::sim {
 
 enum class Attacker { None, Uav, Ugv };
 
+/// What one robot put on one fire. Covers of several robots may overlap, so their fractions can
+/// add up to more than the fire's own covered_fraction.
+struct FireContribution {
+  std::string robot;
+  double water_on_target_l = 0.0;
+  double covered_fraction = 0.0;  ///< of the disc, under this robot's blankets alone
+};
+
 struct FireOutcome {
   msgs::FireKind kind = msgs::FireKind::Facade;
   int floor = 0;                   ///< 0 ground, 1 first, 2 second (outdoor fires: 0)
   double water_on_target_l = 0.0;  ///< water fires
   double covered_fraction = 0.0;   ///< blanket fires
-  Attacker by = Attacker::None;    ///< who put the water or blanket there
+  Attacker by = Attacker::None;    ///< the first attacker's kind: it sets the weight (the judges' rule)
+  std::vector<FireContribution> contributions;  ///< per robot that put something on it, in team order
 };
 
 enum class ScoringVariant { Challenge3, GrandChallenge };

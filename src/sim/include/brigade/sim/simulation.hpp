@@ -6,7 +6,7 @@
 //
 // Topics of robot R: R/lidar/points (PointCloud), R/imu (Imu), R/altitude (Altitude, UAVs),
 // R/gps/fix (GpsFix, UAVs), R/thermal/<camera>/image (ThermalImage), R/scan (LaserScan, planar
-// LIDAR), R/pan_tilt/state (PanTiltState), R/payload (PayloadState); commands R/cmd_vel
+// LIDAR), R/pan_tilt/state (PanTiltState), R/payload (PayloadState), R/flight_status (FlightStatus, UAVs); commands R/cmd_vel
 // (VelocityCommand), R/flight_mode (FlightModeCommand), R/pump (PumpCommand), R/pan_tilt
 // (PanTiltCommand), R/magnets (MagnetCommand); truth /sim/R/ground_truth (Odometry, at the
 // physics rate).

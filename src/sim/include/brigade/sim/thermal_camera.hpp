@@ -17,6 +17,7 @@
 #include "brigade/core/random.hpp"
 #include "brigade/msgs/sensors.hpp"
 #include "brigade/sim/fires.hpp"
+#include "brigade/sim/hot_objects.hpp"
 #include "brigade/sim/ray_caster.hpp"
 
 namespace brigade::sim {
@@ -57,11 +58,17 @@ struct ThermalCameraParams {
   }
 };
 
-/// How a fire looks at one instant: its flame (flickering) and the blankets lying on it.
+/// How a fire looks at one instant: its flame (flickering), the blankets lying on it and where
+/// water has cooled its plate.
 struct FireAppearance {
   double flame_height_m = 0.0;
   double flame_celsius = 0.0;
   std::vector<GroundCover> covers;
+  /// Cooling of the hot face [deg C] on a cooling_cells x cooling_cells grid over its square
+  /// [-half, half]^2 in face coordinates, row-major in v; empty: dry.
+  std::vector<float> cooling;
+  int cooling_cells = 0;
+  double coolingAt(const Eigen::Vector2d& uv, double half_size_m) const;
 };
 
 /// The world as a thermal camera sees it.
@@ -70,6 +77,7 @@ struct ThermalScene {
   const RayCaster* caster = nullptr;
   std::span<const Fire> fires;
   std::span<const FireAppearance> appearance;  ///< one per fire
+  std::span<const HotSpot> hot_spots;          ///< hot things that are not fires, as this camera sees them
 };
 
 class ThermalCamera {

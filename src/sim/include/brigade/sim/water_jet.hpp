@@ -47,6 +47,13 @@ struct WaterDrop {
   double age_s = 0.0;
 };
 
+/// Water that hit a fire's hot face outside its opening: it cools the plate there.
+struct FaceHit {
+  std::size_t fire = 0;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< face coordinates [m]
+  double ml = 0.0;
+};
+
 class WaterJet {
  public:
   explicit WaterJet(PumpParams params);
@@ -60,9 +67,10 @@ class WaterJet {
   /// `carrier_velocity`.
   void emit(const Pose3& nozzle, const Eigen::Vector3d& carrier_velocity, double ml, CounterRng& rng);
   /// Moves every drop by dt; adds what enters each fire's opening to `ml_per_fire` (same size as
-  /// `fires`) and returns the millilitres lost on other surfaces or the ground.
+  /// `fires`) and returns the millilitres lost on other surfaces or the ground. Lost drops that
+  /// struck a hot face are appended to `face_hits` when given.
   double advance(double dt, const Eigen::Vector3d& wind, const RayCaster& caster, std::span<const Fire> fires,
-                 std::span<double> ml_per_fire);
+                 std::span<double> ml_per_fire, std::vector<FaceHit>* face_hits = nullptr);
   const std::vector<WaterDrop>& drops() const { return drops_; }
 
   /// Still-air trajectory of a drop launched at `elevation_rad` above horizontal: the height

@@ -1,10 +1,13 @@
 #pragma once
 // The paper's four extinguishing behaviours (Section 5.4), each confirm -> centre -> extinguish:
 //   UGV water: scan with the pan & tilt unit, centre the fire in the lock-on zone with a
-//     proportional velocity servo on the joints, then pump for 60 s moving the unit in a cross.
+//     proportional velocity servo on the joints, then pump for up to 60 s (the paper's; at most
+//     the 1 L allotment) while the servo holds it there. (The paper moved the unit in a cross to
+//     spread the water over a misaligned hose's error; the lock-on zone from the jet model, and
+//     the aim correction robot-side, replace that.)
 //   UAV facade water: a square motion parallel to the wall until the fire is seen, then a
 //     proportional velocity servo in body Y and Z that keeps it in the lock-on zone while pumping.
-//   UAV indoor water: yaw rotations in place, then a yaw servo while pumping.
+//   UAV indoor water: yaw rotations in place, then a yaw (and height) servo while pumping.
 //   UAV blanket: a square motion parallel to the ground, centre above the fire, descend, back off
 //     until the fire leaves the image, release the rolling magnets, fly forward over it, release
 //     the dropping magnets when it leaves the image again, climb.
@@ -35,11 +38,36 @@ struct FireInImage {
   Time stamp;
 };
 
+/// The image area where the water hits. Not hand-set: the robot computes it from its jet model,
+/// its nozzle and camera mountings and the distance to the fire (ThermalFireView::lockOnZone).
+struct LockOnZone {
+  Eigen::Vector2d center{160, 120};
+  Eigen::Vector2d half_size{12, 10};
+  bool contains(const Eigen::Vector2d& p) const { return ((p - center).cwiseAbs().array() <= half_size.array()).all(); }
+};
+
 class ThermalFireView {
  public:
   virtual ~ThermalFireView() = default;
-  /// The fire seen now by `camera` ("front", "nadir", "pan_tilt"), or nothing.
-  virtual std::optional<FireInImage> fire(const std::string& camera) const = 0;
+  /// The fire seen now by the camera on mount `camera` ("front", "nadir", "pan_tilt"): the blob of
+  /// the fire at `target_map` when given (another fire or a hot object may share the image), else
+  /// the largest; nothing when there is none.
+  virtual std::optional<FireInImage> fire(const std::string& camera, const std::optional<Eigen::Vector3d>& target_map) const = 0;
+  /// Where in that camera's image the jet hits a fire at `target_map`, from where the robot is now
+  /// (the attack distance); nothing when the robot cannot reach it with water from here.
+  virtual std::optional<LockOnZone> lockOnZone(const std::string& camera, const Eigen::Vector3d& target_map) const = 0;
+
+  // Pan & tilt units (the camera rides on the unit with the hose).
+  /// The joints (pan, tilt) that put the jet on the fire at `target_map`, from its blob's
+  /// direction in the camera's latest frame at the joints of that frame and the range to the
+  /// target, with the aim correction learned so far; nothing without a view of it.
+  virtual std::optional<Eigen::Vector2d> aimJoints(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
+  /// Keeps the camera's latest frame of the target as the dry plate.
+  virtual void rememberDryPlate(const std::string&, const Eigen::Vector3d&) {}
+  /// Compares the latest frame with the dry plate: water that cooled the plate outside its opening
+  /// shows where the jet really lands, and the aim correction moves by the miss. Returns whether
+  /// a wet spot was found (none: the water went into the opening, or nowhere near).
+  virtual bool learnFromWetSpot(const std::string&, const Eigen::Vector3d&) { return false; }
 };
 
 class Extinguisher {
@@ -53,45 +81,44 @@ class Extinguisher {
   virtual double waterLitres() const = 0;
 };
 
-/// The image area where the water hits (set empirically for the attack distance, as the paper's).
-struct LockOnZone {
-  Eigen::Vector2d center{160, 120};
-  Eigen::Vector2d half_size{12, 10};
-  bool contains(const Eigen::Vector2d& p) const { return ((p - center).cwiseAbs().array() <= half_size.array()).all(); }
-  void visit(ParamVisitor& v) {
-    std::vector<double> c{center.x(), center.y()}, h{half_size.x(), half_size.y()};
-    v.values("center_px", c, "centre of the zone in the image (u, v) [px]", {.min = 0.0}, 2);
-    v.values("half_size_px", h, "half width and half height of the zone [px]", positive<double>(), 2);
-    center = Eigen::Vector2d(c[0], c[1]);
-    half_size = Eigen::Vector2d(h[0], h[1]);
-  }
-};
-
 struct UgvWaterParams {
-  LockOnZone zone{{160, 130}, {10, 10}};
   double gain_rad_s_per_px = 0.004;
   double max_rate_rad_s = 0.5;
   std::vector<Eigen::Vector2d> scan = {{-1.0, 0.15}, {1.0, 0.15}, {1.0, 0.45}, {-1.0, 0.45}};  ///< (pan, tilt) [rad]
   double waypoint_tolerance_rad = 0.05;
-  double eject_s = 60;              ///< the paper's 60 s
-  double cross_amplitude_rad = 0.06;
-  double cross_step_s = 1.5;
-  int lock_frames = 3;              ///< consecutive frames in the zone before pumping
+  Eigen::Vector2d sight_px{160, 120};  ///< where the fire is held while sighting: the optical centre
+  double sight_tolerance_px = 3.0;  ///< the fire there within this before aiming
+  double aim_tolerance_rad = 0.01;  ///< the joints this close to the aim pump
+  double eject_s = 60;              ///< the paper's 60 s (of pumping)
+  int lock_frames = 3;              ///< consecutive frames sighted before aiming
+  double max_water_l = 1.0;         ///< one fire's allotment (SIAR's 3 L tank serves three fires)
+  double stop_margin_s = 0.6;       ///< stop this much flow early: the pump stops a message later
+  /// Calibration shots: pump this long, look back at the plate for its wet spot, correct the aim;
+  /// up to `calibration_shots` times (0: no calibration, the aim is the jet model's alone).
+  double calibration_burst_s = 2.0;
+  int calibration_shots = 1;
+  double look_settle_s = 0.6;       ///< after sighting again, before comparing with the dry plate
   void visit(ParamVisitor& v) {
-    v.group("zone", zone, "lock-on zone of the pan & tilt camera");
     v.value("gain_rad_s_per_px", gain_rad_s_per_px, "joint rate per pixel of error [rad/s/px]", positive<double>());
     v.value("max_rate_rad_s", max_rate_rad_s, "joint rate limit [rad/s]", positive<double>());
     v.value("waypoint_tolerance_rad", waypoint_tolerance_rad, "scan waypoint reached within [rad]", positive<double>());
+    std::vector<double> sp{sight_px.x(), sight_px.y()};
+    v.values("sight_px", sp, "where the fire is held while sighting (u, v) [px]", {.min = 0.0}, 2);
+    sight_px = Eigen::Vector2d(sp[0], sp[1]);
+    v.value("sight_tolerance_px", sight_tolerance_px, "fire there within [px]", positive<double>());
+    v.value("aim_tolerance_rad", aim_tolerance_rad, "joints at the aim within [rad]", positive<double>());
     v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
-    v.value("cross_amplitude_rad", cross_amplitude_rad, "half size of the cross pattern [rad]", {.min = 0.0});
-    v.value("cross_step_s", cross_step_s, "time per arm of the cross [s]", positive<double>());
-    v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
+    v.value("lock_frames", lock_frames, "frames sighted before aiming", {.min = 1});
+    v.value("max_water_l", max_water_l, "water one attack may emit [L]", positive<double>());
+    v.value("stop_margin_s", stop_margin_s, "stop this many seconds of flow before the allotment [s]", {.min = 0.0});
+    v.value("calibration_burst_s", calibration_burst_s, "pumping per calibration shot [s]", positive<double>());
+    v.value("calibration_shots", calibration_shots, "calibration shots before the attack proper", {.min = 0, .max = 5});
+    v.value("look_settle_s", look_settle_s, "wait after sighting again before looking for the wet spot [s]", {.min = 0.0});
   }
 };
 
 /// Shared by the UAV behaviours.
 struct UavServoParams {
-  LockOnZone zone{};
   double gain_m_s_per_px = 0.01;
   double max_speed_m_s = 0.6;
   double confirm_speed_m_s = 0.4;
@@ -100,7 +127,6 @@ struct UavServoParams {
   double lost_s = 3.0;              ///< the fire out of view this long while pumping: ABORTED
   int lock_frames = 3;
   void visit(ParamVisitor& v) {
-    v.group("zone", zone, "lock-on zone of the front camera");
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
@@ -112,18 +138,20 @@ struct UavServoParams {
 };
 
 struct UavIndoorParams {
-  LockOnZone zone{{160, 120}, {10, 120}};  ///< horizontal centring only
   double gain_rad_s_per_px = 0.006;
   double max_yaw_rate_rad_s = 0.5;
+  double gain_m_s_per_px = 0.01;    ///< climb rate per pixel of vertical error
+  double max_climb_m_s = 0.4;
   double sweep_rate_rad_s = 0.3;
   double sweep_s = 4.0;
   double eject_s = 40;
   double lost_s = 3.0;
   int lock_frames = 3;
   void visit(ParamVisitor& v) {
-    v.group("zone", zone, "lock-on zone (horizontal) of the front camera");
     v.value("gain_rad_s_per_px", gain_rad_s_per_px, "yaw rate per pixel of error [rad/s/px]", positive<double>());
     v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
+    v.value("gain_m_s_per_px", gain_m_s_per_px, "climb rate per pixel of vertical error [m/s/px]", positive<double>());
+    v.value("max_climb_m_s", max_climb_m_s, "climb rate limit [m/s]", positive<double>());
     v.value("sweep_rate_rad_s", sweep_rate_rad_s, "yaw rate of the confirmation sweep [rad/s]", positive<double>());
     v.value("sweep_s", sweep_s, "duration of one sweep [s]", positive<double>());
     v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
@@ -162,18 +190,32 @@ class UgvWaterBehaviour final : public ExtinguishBehaviour {
   void start(const FireExtinguishGoal& goal, Time now) override;
   TaskStep step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) override;
   void stop(FireExtinguishResult& result) override;
+  /// Wet spots found by the calibration shots of the latest attack.
+  int wetSpotsFound() const { return wet_spots_; }
 
  private:
-  enum class Phase { Scan, Centre, Eject };
+  /// Scan for the fire; sight it (servo it onto the optical axis); aim (the joints from the jet
+  /// model, out of the camera's view: the hose throws high); pump; for a calibration shot, look
+  /// back (sight again) and learn from the wet spot, then aim again.
+  enum class Phase { Scan, Sight, Aim, Look };
+  void hold(Time now);
   ThermalFireView& view_;
   Extinguisher& ext_;
   UgvWaterParams p_;
   Phase phase_ = Phase::Scan;
   std::size_t scan_index_ = 0;
   int locked_ = 0;
-  Time phase_start_;
-  Eigen::Vector2d locked_angles_ = Eigen::Vector2d::Zero();
+  Time phase_start_, last_step_, last_seen_;
+  Eigen::Vector2d aim_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d sight_joints_ = Eigen::Vector2d::Zero();  ///< where the fire was sighted
   double water_start_ = 0;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  double pumping_s_ = 0;      ///< time with the pump on in this attack
+  double shot_s_ = 0;         ///< of it, in the current calibration shot
+  int shots_done_ = 0;
+  int wet_spots_ = 0;
+  bool dry_kept_ = false;
+  bool pumping_ = false;
 };
 
 /// Facade (front camera, servo in body Y and Z) and indoor (yaw only) water from a UAV.
@@ -201,6 +243,7 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   Time phase_start_, last_seen_;
   int locked_ = 0;
   double water_start_ = 0;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
 };
 
 class UavBlanketBehaviour final : public ExtinguishBehaviour {
@@ -221,7 +264,7 @@ class UavBlanketBehaviour final : public ExtinguishBehaviour {
   BlanketParams p_;
   FireExtinguishGoal goal_;
   Phase phase_ = Phase::Confirm;
-  Time phase_start_;
+  Time phase_start_, last_seen_;
   bool seen_during_pass_ = false;
   Eigen::Vector2d image_centre_{160, 120};
 };

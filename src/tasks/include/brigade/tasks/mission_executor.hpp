@@ -2,8 +2,14 @@
 // A robot's mission-execution service (Section 6): an action on "<robot>/mission" whose goal
 // loads a behaviour tree and runs it on board, ticked at a fixed rate on the Bus's clock;
 // feedback names the running node; cancelling halts the tree (preempting its running task).
-// A tree that does not load is not accepted, with the loader's message. Each run can be
-// logged to <log_dir>/<robot>.btlog for Groot2.
+// A tree that does not load is not accepted, with the loader's message. The goal's inputs are
+// set on the tree's root blackboard before its first tick.
+//
+// A goal that arrives while a mission runs (the station re-tasking the robot) suspends it: its
+// running tasks are preempted but its control nodes keep their place, the new mission runs,
+// and when it ends the suspended one resumes where it was (its interrupted task starts again).
+// Missions are logged for Groot2 to <log_dir>/<robot>.btlog (the first), then
+// <robot>.<n>.btlog.
 
 #include <filesystem>
 #include <memory>
@@ -35,9 +41,12 @@ class MissionExecutor {
   /// own nodes here before the first goal.
   bt::BehaviorTreeFactory& factory() { return factory_; }
   RobotTaskClients& clients() { return clients_; }
-  const bt::Tree* tree() const { return tree_ ? &*tree_ : nullptr; }
-  bool running() const { return static_cast<bool>(goal_); }
-  std::uint64_t ticks() const { return ticks_; }
+  /// The running mission's tree (the top of the stack).
+  const bt::Tree* tree() const { return stack_.empty() ? nullptr : &stack_.back()->tree; }
+  bool running() const { return !stack_.empty(); }
+  /// Missions suspended under the running one.
+  std::size_t suspended() const { return stack_.empty() ? 0 : stack_.size() - 1; }
+  std::uint64_t ticks() const { return stack_.empty() ? 0 : stack_.back()->ticks; }
 
  private:
   class BusClock final : public Clock {
@@ -49,9 +58,18 @@ class MissionExecutor {
     comm::Bus& bus_;
   };
   using Server = comm::ActionServer<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult>;
+  struct Mission {
+    explicit Mission(bt::Tree t) : tree(std::move(t)) {}
+    bt::Tree tree;
+    std::unique_ptr<bt::FileLogger> log;
+    Server::HandlePtr goal;
+    std::uint64_t ticks = 0;
+  };
   bool onGoal(Server::HandlePtr h);
   void onCancel(Server::HandlePtr h);
   void tick(std::uint64_t generation);
+  void scheduleTick();
+  void finishTop();
   std::string runningNode() const;
 
   comm::Bus& bus_;
@@ -60,10 +78,8 @@ class MissionExecutor {
   BusClock clock_;
   bt::BehaviorTreeFactory factory_;
   RobotTaskClients clients_;
-  std::optional<bt::Tree> tree_;
-  std::unique_ptr<bt::FileLogger> log_;
-  Server::HandlePtr goal_;
-  std::uint64_t generation_ = 0, ticks_ = 0;
+  std::vector<std::unique_ptr<Mission>> stack_;  ///< the running mission last
+  std::uint64_t generation_ = 0, missions_ = 0;
   std::shared_ptr<bool> alive_;
   std::unique_ptr<Server> server_;
 };

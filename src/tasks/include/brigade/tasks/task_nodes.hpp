@@ -4,6 +4,7 @@
 // the node preempts the goal), and the logic nodes of the paper's missions (CheckBool,
 // MathOperation, Wait, WaitForStart).
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,8 +24,10 @@ class RobotTaskClients {
   RobotTaskClients(comm::Bus& bus, std::string robot);
   comm::Bus& bus() { return *bus_; }
   const std::string& robot() const { return robot_; }
-  /// True once the station's go for this robot has arrived (topic "<robot>/mission/go").
-  bool started() const { return started_; }
+  /// True once the station's go for this robot has arrived (topic "<robot>/mission/go") and
+  /// the robot is ready (the readiness check, when one is set: sensors alive, localized).
+  bool started() const { return started_ && (!ready_ || ready_()); }
+  void setReadinessCheck(std::function<bool()> ready) { ready_ = std::move(ready); }
 
   comm::ActionClient<TakeOffGoal, TakeOffFeedback, TakeOffResult> take_off;
   comm::ActionClient<LandGoal, LandFeedback, LandResult> land;
@@ -37,6 +40,7 @@ class RobotTaskClients {
   comm::Bus* bus_;
   std::string robot_;
   bool started_ = false;
+  std::function<bool()> ready_;
   comm::Subscription go_sub_;
 };
 

@@ -7,10 +7,12 @@
 // The task makes progress in step(), called at the task's rate on the Bus's clock (simulated
 // time in a trial), so a task's timing is the same on every run.
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "brigade/comm/action.hpp"
+#include "brigade/msgs/mission.hpp"
 
 namespace brigade::tasks {
 
@@ -48,6 +50,9 @@ class TaskServer {
   TaskServer& operator=(const TaskServer&) = delete;
 
   bool busy() const { return current_ != nullptr; }
+  /// Called at each goal's start, end and rejection (the robot publishes them: the timeline).
+  using Observer = std::function<void(msgs::TaskEvent::Kind, const std::string& message)>;
+  void setObserver(Observer observer) { observer_ = std::move(observer); }
   /// Why the last goal was not accepted.
   const std::string& lastRejection() const { return last_rejection_; }
 
@@ -56,6 +61,7 @@ class TaskServer {
     const std::string why = task_->check(h->goal());
     if (!why.empty()) {
       last_rejection_ = why;
+      notify(msgs::TaskEvent::Kind::Rejected, why);
       return false;
     }
     if (current_) {
@@ -63,10 +69,12 @@ class TaskServer {
       task_->stop(r);
       r.message = "preempted by a new goal";
       current_->preempted(r);
+      notify(msgs::TaskEvent::Kind::Preempted, r.message);
     }
     current_ = std::move(h);
     ++generation_;
     task_->start(current_->goal(), bus_->now());
+    notify(msgs::TaskEvent::Kind::Started, {});
     schedule(generation_);
     return true;
   }
@@ -78,6 +86,10 @@ class TaskServer {
     current_->preempted(r);
     current_.reset();
     ++generation_;
+    notify(msgs::TaskEvent::Kind::Preempted, r.message);
+  }
+  void notify(msgs::TaskEvent::Kind kind, const std::string& message) {
+    if (observer_) observer_(kind, message);
   }
   void schedule(std::uint64_t generation) {
     bus_->callAfter(period_, [this, generation, alive = alive_] {
@@ -92,8 +104,10 @@ class TaskServer {
       }
       auto h = std::move(current_);
       current_.reset();
+      const std::string message = r.message;
       if (s == TaskStep::Succeeded) h->succeed(r);
       else h->abort(r);
+      notify(s == TaskStep::Succeeded ? msgs::TaskEvent::Kind::Succeeded : msgs::TaskEvent::Kind::Aborted, message);
     });
   }
 
@@ -105,6 +119,7 @@ class TaskServer {
   typename Server::HandlePtr current_;
   std::uint64_t generation_ = 0;
   std::string last_rejection_;
+  Observer observer_;
 };
 
 }  // namespace brigade::tasks

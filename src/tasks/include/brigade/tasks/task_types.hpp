@@ -35,6 +35,8 @@ struct GoToGoalGoal {
   Eigen::Vector3d waypoint = Eigen::Vector3d::Zero();  ///< map frame; a UGV ignores z
   std::optional<double> yaw;                           ///< heading to hold at the goal [rad]
   double tolerance_m = 0.3;
+  bool hold_yaw = false;                               ///< UAVs: keep `yaw` on the way too, not only at the goal
+  std::optional<double> max_speed_m_s;                 ///< UAVs: a lower horizontal speed limit
 };
 struct GoToGoalFeedback {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -50,6 +52,11 @@ struct GoToGoalResult {
 struct FollowPathGoal {
   std::vector<Eigen::Vector3d> waypoints;
   double tolerance_m = 0.5;
+  /// UAVs: heading reached at the first waypoint and held from there on (a facade sweep faces
+  /// the wall); none: along the path.
+  std::optional<double> yaw;
+  /// UAVs: horizontal speed limit after the first waypoint (slow enough for the thermal camera).
+  std::optional<double> max_speed_m_s;
 };
 struct FollowPathFeedback {
   std::size_t next_waypoint = 0;
@@ -66,6 +73,10 @@ struct FollowPathResult {
 struct FireDetection3DGoal {
   double duration_s = 60;
   msgs::FireKind kind = msgs::FireKind::Unknown;  ///< the kind to look for (Unknown: any)
+  /// Only fires within `within_m` of this path count (a facade sweep looks for its facade's fire,
+  /// not one on another face, or one a teammate attacks); empty: anywhere.
+  std::vector<Eigen::Vector3d> near_path;
+  double within_m = 4.0;
 };
 struct FireDetection3DFeedback {
   std::size_t candidates = 0;

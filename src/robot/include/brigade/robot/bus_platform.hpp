@@ -1,0 +1,51 @@
+#pragma once
+// tasks::Platform over the Bus, as on the real robot: the pose is the MCL's map-to-odom correction
+// composed with the latest odometry (tf's map -> odom -> base_link), so the trackers get a pose at
+// the odometry's rate although the filter updates only after enough motion; "airborne" is what the
+// autopilot reports on <robot>/flight_status. Commands go to <robot>/cmd_vel and
+// <robot>/flight_mode.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "brigade/comm/bus.hpp"
+#include "brigade/msgs/msgs.hpp"
+#include "brigade/robot/map_pose_history.hpp"
+#include "brigade/robot/separation_guard.hpp"
+#include "brigade/tasks/platform.hpp"
+
+namespace brigade::robot {
+
+struct BusPlatformParams {
+  double max_pose_age_s = 0.5;  ///< an older pose is not "localized" (a dead odometry)
+};
+
+class BusPlatform final : public tasks::Platform {
+ public:
+  BusPlatform(comm::Bus& bus, std::string robot, bool is_uav, BusPlatformParams params = {});
+  bool isUav() const override { return is_uav_; }
+  tasks::PlatformState state() const override;
+  void sendVelocity(const msgs::VelocityCommand& command) override;
+  void sendFlightMode(msgs::FlightModeCommand::Action action) override;
+
+  /// The localizer's last health (Lost before its first pose).
+  msgs::LocalizationHealth health() const { return poses_.health(); }
+  const MapPoseHistory& poses() const { return poses_; }
+  bool hasFlightStatus() const { return flight_.has_value(); }
+  const std::string& robot() const { return robot_; }
+  /// UAVs: every velocity command passes the guard (held by the station, or kept in the sector).
+  void setGuard(const SeparationGuard* guard) { guard_ = guard; }
+
+ private:
+  comm::Bus* bus_;
+  std::string robot_;
+  bool is_uav_;
+  BusPlatformParams params_;
+  MapPoseHistory poses_;
+  std::optional<msgs::FlightStatus> flight_;
+  const SeparationGuard* guard_ = nullptr;
+  std::vector<comm::Subscription> subscriptions_;
+};
+
+}  // namespace brigade::robot

@@ -1,0 +1,49 @@
+#pragma once
+// Keeps a UAV clear of the others, on board: between the tasks' velocity commands and the
+// autopilot. With the station's hold order (<robot>/hold) it backs away from the UAV it must
+// keep clear of (positions from the relayed team/state); when the team state is stale (a comm
+// outage) it keeps to its own sector and altitude band from the team file, so UAVs stay apart
+// without the station.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "brigade/comm/bus.hpp"
+#include "brigade/core/angles.hpp"
+#include "brigade/msgs/msgs.hpp"
+#include "brigade/robot/team_config.hpp"
+
+namespace brigade::robot {
+
+struct SeparationGuardParams {
+  double stale_s = 5.0;             ///< team state older than this: fall back to the sector
+  double back_off_speed_m_s = 0.8;  ///< while held, away from the other UAV
+  double clear_distance_m = 6.0;    ///< held and farther than this from it: hover
+  double return_speed_m_s = 0.5;    ///< outside its sector or band: back in at this speed
+};
+
+class SeparationGuard {
+ public:
+  SeparationGuard(comm::Bus& bus, std::string robot, GroundBox sector, std::vector<double> altitude_band,
+                  SeparationGuardParams params = {});
+  /// The command the autopilot gets for `command` at pose `me` (map frame), in the same frame.
+  msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me) const;
+  bool held() const { return hold_ && hold_->hold; }
+  bool teamStale() const;
+  /// Commands changed so far (held or kept in the sector).
+  std::uint64_t interventions() const { return interventions_; }
+
+ private:
+  comm::Bus* bus_;
+  std::string robot_;
+  GroundBox sector_;
+  std::vector<double> band_;
+  SeparationGuardParams params_;
+  std::optional<msgs::HoldCommand> hold_;
+  std::optional<msgs::TeamState> team_;
+  mutable std::uint64_t interventions_ = 0;
+  std::vector<comm::Subscription> subscriptions_;
+};
+
+}  // namespace brigade::robot

@@ -1,0 +1,42 @@
+#include "brigade/robot/bus_platform.hpp"
+
+
+namespace brigade::robot {
+
+BusPlatform::BusPlatform(comm::Bus& bus, std::string robot, bool is_uav, BusPlatformParams params)
+    : bus_(&bus), robot_(std::move(robot)), is_uav_(is_uav), params_(params), poses_(bus, robot_) {
+  if (is_uav_)
+    subscriptions_.push_back(bus.subscribe<msgs::FlightStatus>(robot_ + "/flight_status", [this](const msgs::FlightStatus& m) { flight_ = m; }));
+}
+
+tasks::PlatformState BusPlatform::state() const {
+  tasks::PlatformState s;
+  s.airborne = is_uav_ && flight_ && flight_->airborne();
+  const auto latest = poses_.latest();
+  if (!latest) return s;
+  s.pose = latest->pose;
+  s.stamp = latest->header.stamp;
+  s.localized = (bus_->now() - latest->header.stamp).count() * 1e-9 <= params_.max_pose_age_s &&
+                poses_.health() != msgs::LocalizationHealth::Lost;
+  return s;
+}
+
+void BusPlatform::sendVelocity(const msgs::VelocityCommand& command) {
+  if (guard_) {
+    const auto s = state();
+    if (s.localized && s.airborne) {
+      bus_->publish(robot_ + "/cmd_vel", guard_->filter(command, s.pose));
+      return;
+    }
+  }
+  bus_->publish(robot_ + "/cmd_vel", command);
+}
+
+void BusPlatform::sendFlightMode(msgs::FlightModeCommand::Action action) {
+  msgs::FlightModeCommand c;
+  c.header = {bus_->now(), robot_ + "/base_link"};
+  c.action = action;
+  bus_->publish(robot_ + "/flight_mode", c);
+}
+
+}  // namespace brigade::robot

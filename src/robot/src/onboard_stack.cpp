@@ -1,0 +1,152 @@
+#include "brigade/robot/onboard_stack.hpp"
+
+#include <fmt/format.h>
+
+#include "brigade/tasks/extinguish_behaviours.hpp"
+#include "brigade/tasks/task_server.hpp"
+
+namespace brigade::robot {
+
+map::NavGrid navigationGrid(const OnboardConfig& config, const map::VoxelGrid& prior) {
+  const auto& n = config.navigation;
+  map::VoxelGrid grid = n.resolution_m > prior.geometry().resolution * 1.01 ? map::resampleVoxelGrid(prior, n.resolution_m) : prior;
+  if (config.kind == "ugv") grid = map::sliceBetween(grid, n.floor_slice_m[0], n.floor_slice_m[1]);
+  return map::navGridFromVoxels(grid, map::NavGridParams{.inflation_m = n.inflation_m, .unknown_is_obstacle = false});
+}
+
+/// The atomic tasks and their servers (one action each under <robot>/task/).
+struct OnboardStack::Tasks {
+  tasks::TakeOffTask take_off;
+  tasks::LandTask land;
+  tasks::GoToGoalTask go_to;
+  tasks::FollowPathTask follow;
+  tasks::FireDetection3DTask detect;
+  std::vector<std::unique_ptr<tasks::ExtinguishBehaviour>> behaviours;
+  tasks::FireExtinguishTask extinguish;
+  tasks::TaskServer<tasks::TakeOffGoal, tasks::TakeOffFeedback, tasks::TakeOffResult> s_take_off;
+  tasks::TaskServer<tasks::LandGoal, tasks::LandFeedback, tasks::LandResult> s_land;
+  tasks::TaskServer<tasks::GoToGoalGoal, tasks::GoToGoalFeedback, tasks::GoToGoalResult> s_go_to;
+  tasks::TaskServer<tasks::FollowPathGoal, tasks::FollowPathFeedback, tasks::FollowPathResult> s_follow;
+  tasks::TaskServer<tasks::FireDetection3DGoal, tasks::FireDetection3DFeedback, tasks::FireDetection3DResult> s_detect;
+  tasks::TaskServer<tasks::FireExtinguishGoal, tasks::FireExtinguishFeedback, tasks::FireExtinguishResult> s_extinguish;
+
+  Tasks(comm::Bus& bus, const std::string& robot, const OnboardConfig& c, BusPlatform& platform, BusExtinguisher& ext,
+        FirePerceptionNode& perception, planning::GlobalPlanner& planner)
+      : take_off(platform, c.navigation.motion),
+        land(platform, c.navigation.motion),
+        go_to(platform, planner, c.navigation.uav_tracker, c.navigation.ugv_tracker, c.navigation.motion),
+        follow(go_to),
+        detect(perception),
+        s_take_off(bus, tasks::taskAction(robot, "take_off"), take_off, 10.0),
+        s_land(bus, tasks::taskAction(robot, "land"), land, 10.0),
+        s_go_to(bus, tasks::taskAction(robot, "go_to_goal"), go_to, 10.0),
+        s_follow(bus, tasks::taskAction(robot, "follow_path"), follow, 10.0),
+        s_detect(bus, tasks::taskAction(robot, "fire_detection_3d"), detect, 5.0),
+        s_extinguish(bus, tasks::taskAction(robot, "fire_extinguish"), extinguish, 10.0) {
+    // The behaviours this platform has the hardware for.
+    if (c.kind == "ugv") {
+      behaviours.push_back(std::make_unique<tasks::UgvWaterBehaviour>(perception, ext));
+      extinguish.add(tasks::ExtinguishVariant::UgvWater, *behaviours.back());
+    } else {
+      behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, tasks::UavServoParams{}));
+      extinguish.add(tasks::ExtinguishVariant::UavFacadeWater, *behaviours.back());
+      behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, tasks::UavIndoorParams{}));
+      extinguish.add(tasks::ExtinguishVariant::UavIndoorWater, *behaviours.back());
+      behaviours.push_back(std::make_unique<tasks::UavBlanketBehaviour>(platform, perception, ext));
+      extinguish.add(tasks::ExtinguishVariant::UavBlanket, *behaviours.back());
+    }
+    auto observe = [&bus, robot](auto& server, const char* task) {
+      server.setObserver([&bus, robot, task](msgs::TaskEvent::Kind kind, const std::string& message) {
+        msgs::TaskEvent e;
+        e.header = {bus.now(), robot + "/base_link"};
+        e.robot = robot;
+        e.task = task;
+        e.kind = kind;
+        e.message = message;
+        bus.publish(robot + "/task_events", std::move(e));
+      });
+    };
+    observe(s_take_off, "take_off");
+    observe(s_land, "land");
+    observe(s_go_to, "go_to_goal");
+    observe(s_follow, "follow_path");
+    observe(s_detect, "fire_detection_3d");
+    observe(s_extinguish, "fire_extinguish");
+  }
+};
+
+OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRobot& me, OnboardConfig config, const PriorMapView& map,
+                           const RandomStream& stream, std::filesystem::path log_dir)
+    : bus_(&bus), name_(me.name), config_(std::move(config)), alive_(std::make_shared<bool>(true)) {
+  if (!map.grid || !map.likelihood || !map.navigation) throw Error(fmt::format("{}: the onboard stack needs the prior map, its likelihood and navigation grids", name_));
+  if (team.datum.size() != 3) throw FileError(team.file, "datum: required");
+  const bool uav = config_.kind == "uav";
+  const Pose3 start = me.startPose();
+  if (config_.odometry_source == "loam")
+    odometry_ = std::make_unique<OdometryNode>(bus, name_, config_, start, stream.child("odometry_compute"));
+  localization_ = std::make_unique<LocalizationNode>(bus, name_, config_, *map.grid, *map.likelihood, map.calibration,
+                                                     GeoPoint{team.datum[0], team.datum[1], team.datum[2]}, start,
+                                                     stream.child("mcl"), stream.child("mcl_compute"));
+  platform_ = std::make_unique<BusPlatform>(bus, name_, uav);
+  if (uav) {
+    guard_ = std::make_unique<SeparationGuard>(bus, name_, me.sector, me.altitude_band);
+    platform_->setGuard(guard_.get());
+  }
+  extinguisher_ = std::make_unique<BusExtinguisher>(bus, name_);
+  perception_ = std::make_unique<FirePerceptionNode>(bus, name_, config_, map.grid, stream.child("perception_compute"));
+  planning::GlobalPlannerParams planner = config_.navigation.planner;
+  planner.search.cost_radius_m = std::max(planner.search.cost_radius_m, config_.navigation.inflation_m);
+  planner_ = std::make_unique<planning::GlobalPlanner>(*map.navigation, planner);
+  tasks_ = std::make_unique<Tasks>(bus, name_, config_, *platform_, *extinguisher_, *perception_, *planner_);
+  executor_ = std::make_unique<tasks::MissionExecutor>(bus, name_, tasks::MissionExecutorParams{10.0, std::move(log_dir)});
+  executor_->clients().setReadinessCheck([this] { return ready(); });
+
+  subscriptions_.push_back(bus.subscribe<msgs::PointCloud>(name_ + "/lidar/points", [this](const msgs::PointCloud& m) { last_lidar_ = m.header.stamp; }));
+  subscriptions_.push_back(bus.subscribe<msgs::Imu>(name_ + "/imu", [this](const msgs::Imu& m) { last_imu_ = m.header.stamp; }));
+  subscriptions_.push_back(bus.subscribe<msgs::Odometry>(name_ + "/odom", [this](const msgs::Odometry& m) { last_odom_ = m.header.stamp; }));
+  bus.callAfter(std::chrono::milliseconds(500), [this, alive = alive_] {
+    if (*alive) report();
+  });
+}
+
+OnboardStack::~OnboardStack() { *alive_ = false; }
+
+std::string OnboardStack::notReadyBecause() const {
+  const Time now = bus_->now();
+  auto stale = [&](const std::optional<Time>& t, double max_age) { return !t || (now - *t).count() * 1e-9 > max_age; };
+  if (stale(last_lidar_, readiness_.lidar_max_age_s)) return "no LIDAR scan";
+  if (stale(last_imu_, readiness_.imu_max_age_s)) return "no IMU";
+  if (stale(last_odom_, readiness_.odometry_max_age_s)) return "no odometry";
+  if (platform_->health() != msgs::LocalizationHealth::Converged) return "localization not converged";
+  if (platform_->isUav() && !platform_->hasFlightStatus()) return "no flight status from the autopilot";
+  return {};
+}
+
+void OnboardStack::report() {
+  const auto s = platform_->state();
+  msgs::RobotState st;
+  st.header = {bus_->now(), "map"};
+  st.robot = name_;
+  st.kind = config_.platform == "m600" ? msgs::RobotKind::M600 : config_.platform == "siar" ? msgs::RobotKind::Siar : msgs::RobotKind::M210;
+  st.pose = s.pose;
+  st.airborne = s.airborne;
+  if (const auto& p = extinguisher_->payload()) {
+    st.water_litres = p->water_litres;
+    st.has_blanket = p->blankets_held > 0;
+  }
+  if (const bt::Tree* tree = executor_->tree()) {
+    st.mission = tree->subtrees().empty() ? std::string() : tree->subtrees().front().tree_id;
+    for (const auto& n : tree->nodes())
+      if (n->status() == bt::NodeStatus::Running && n->children().empty()) st.active_task = n->name();
+  }
+  st.not_ready_because = notReadyBecause();
+  st.ready = st.not_ready_because.empty();
+  bus_->publish(name_ + "/state", std::move(st));
+  for (const auto& f : perception_->tracks())
+    if (tasks_->detect.confirmed(f)) bus_->publish(name_ + "/fires", f);
+  bus_->callAfter(std::chrono::milliseconds(500), [this, alive = alive_] {
+    if (*alive) report();
+  });
+}
+
+}  // namespace brigade::robot

@@ -1,0 +1,68 @@
+#include "brigade/robot/separation_guard.hpp"
+
+#include <algorithm>
+
+namespace brigade::robot {
+
+SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox sector, std::vector<double> altitude_band,
+                                 SeparationGuardParams params)
+    : bus_(&bus), robot_(std::move(robot)), sector_(std::move(sector)), band_(std::move(altitude_band)), params_(params) {
+  subscriptions_.push_back(bus.subscribe<msgs::HoldCommand>(robot_ + "/hold", [this](const msgs::HoldCommand& h) { hold_ = h; }));
+  subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) { team_ = t; }));
+}
+
+bool SeparationGuard::teamStale() const {
+  return !team_ || (bus_->now() - team_->header.stamp).count() * 1e-9 > params_.stale_s;
+}
+
+msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& command, const Pose3& me) const {
+  // Work in the map frame; "base_link" commands are in the yaw-aligned body frame.
+  const bool body = command.header.frame_id.size() >= 9 && command.header.frame_id.compare(command.header.frame_id.size() - 9, 9, "base_link") == 0;
+  const Eigen::Matrix3d yaw = yawOnly(me).linear();
+  Eigen::Vector3d v = body ? Eigen::Vector3d(yaw * command.linear) : command.linear;
+  double yaw_rate = command.yaw_rate;
+  const Eigen::Vector3d p = me.translation();
+  bool changed = false;
+
+  if (held() && !teamStale()) {
+    std::optional<Eigen::Vector3d> other;
+    for (const auto& r : team_->robots)
+      if (r.robot == hold_->keep_clear_of) other = r.pose.translation();
+    v.setZero();
+    yaw_rate = 0;
+    if (other && (p - *other).norm() < params_.clear_distance_m) {
+      Eigen::Vector3d away = p - *other;
+      away.z() *= 0.5;  // mostly sideways: climbing or sinking is slow
+      if (away.norm() < 1e-3) away = Eigen::Vector3d::UnitZ();
+      v = away.normalized() * params_.back_off_speed_m_s;
+    }
+    changed = true;
+  } else if (teamStale()) {
+    // No news of the team: stay in the sector and the band; drift back in when outside.
+    auto clamp_axis = [&](double pos, double lo, double hi, double& vel) {
+      if (pos < lo) {
+        vel = std::max(vel, params_.return_speed_m_s);
+        changed = true;
+      } else if (pos > hi) {
+        vel = std::min(vel, -params_.return_speed_m_s);
+        changed = true;
+      } else if ((pos + vel * 1.0 < lo && vel < 0) || (pos + vel * 1.0 > hi && vel > 0)) {
+        vel = 0;  // a second from the edge: stop there
+        changed = true;
+      }
+    };
+    if (!sector_.empty()) {
+      clamp_axis(p.x(), sector_.min[0], sector_.max[0], v.x());
+      clamp_axis(p.y(), sector_.min[1], sector_.max[1], v.y());
+    }
+    if (band_.size() == 2 && p.z() > band_[0] - 1.0) clamp_axis(p.z(), band_[0], band_[1], v.z());  // not while taking off or landing
+  }
+  if (!changed) return command;
+  ++interventions_;
+  msgs::VelocityCommand out = command;
+  out.linear = body ? Eigen::Vector3d(yaw.transpose() * v) : v;
+  out.yaw_rate = yaw_rate;
+  return out;
+}
+
+}  // namespace brigade::robot
