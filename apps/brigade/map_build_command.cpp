@@ -55,12 +55,6 @@ struct Mapper {
   std::size_t scans = 0, raw_scans = 0;
 };
 
-io::Trajectory toTrajectory(const TimedPoses& p) {
-  io::Trajectory t;
-  t.stamps = p.t;
-  for (const auto& q : p.poses) t.poses.push_back(q);
-  return t;
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;

@@ -7,6 +7,14 @@
 
 namespace brigade::app {
 
+io::Trajectory toTrajectory(const TimedPoses& poses) {
+  io::Trajectory t;
+  t.stamps = poses.t;
+  for (const auto& q : poses.poses) t.poses.push_back(q);
+  return t;
+}
+
+
 Pose3 TimedPoses::at(double time) const {
   if (t.empty()) return Pose3::Identity();
   if (time <= t.front()) return poses.front();

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "brigade/core/angles.hpp"
+#include "brigade/io/trajectory.hpp"
 #include "brigade/sim/world.hpp"
 
 namespace brigade::app {
@@ -25,6 +26,9 @@ struct TimedPoses {
   Pose3 at(double time) const;
   std::size_t size() const { return t.size(); }
 };
+
+/// The poses as a trajectory for io (TUM files, APE/RPE).
+io::Trajectory toTrajectory(const TimedPoses& poses);
 
 /// KITTI's odometry metric, scaled to the arena: the mean translation error over every sub-path
 /// of `lengths` metres (measured on the truth, starting every `step`-th pose), in percent of

@@ -48,12 +48,6 @@ struct RobotRecord {
   std::vector<comm::Subscription> subscriptions;
 };
 
-io::Trajectory toTrajectory(const TimedPoses& p) {
-  io::Trajectory t;
-  t.stamps = p.t;
-  for (const auto& q : p.poses) t.poses.push_back(q);
-  return t;
-}
 
 const char* eventName(msgs::TaskEvent::Kind k) {
   switch (k) {

@@ -19,12 +19,6 @@ constexpr int kMinWetPixels = 3;
 constexpr int kInteriorMarginPx = 2;     ///< plate pixels this far inside its edges can be compared
 constexpr double kCorrectionGain = 0.7;  ///< the wet spot lies outside the opening: it overstates the miss
 
-Pose3 interpolate(const Pose3& a, const Pose3& b, double s) {
-  Pose3 p = Pose3::Identity();
-  p.translation() = (1 - s) * a.translation() + s * b.translation();
-  p.linear() = Eigen::Quaterniond(a.linear()).slerp(s, Eigen::Quaterniond(b.linear())).toRotationMatrix();
-  return p;
-}
 }  // namespace
 
 FirePerceptionNode::FirePerceptionNode(comm::Bus& bus, std::string robot, const OnboardConfig& config,
@@ -59,25 +53,7 @@ FirePerceptionNode::FirePerceptionNode(comm::Bus& bus, std::string robot, const 
     }));
 }
 
-std::optional<Pose3> FirePerceptionNode::poseAt(Time t) const {
-  if (history_) return history_->at(t, kMaxPoseGapS);
-  if (poses_.empty()) return std::nullopt;
-  if (t >= poses_.back().header.stamp) {
-    if (toSeconds(t - poses_.back().header.stamp) > kMaxPoseGapS) return std::nullopt;
-    return poses_.back().pose;  // the latest: no extrapolation
-  }
-  if (t <= poses_.front().header.stamp) {
-    if (toSeconds(poses_.front().header.stamp - t) > kMaxPoseGapS) return std::nullopt;
-    return poses_.front().pose;
-  }
-  auto it = std::lower_bound(poses_.begin(), poses_.end(), t, [](const msgs::Pose& p, Time x) { return p.header.stamp < x; });
-  const auto& b = *it;
-  const auto& a = *std::prev(it);
-  const double span = toSeconds(b.header.stamp - a.header.stamp);
-  if (span > 2 * kMaxPoseGapS) return std::nullopt;
-  const double s = span > 0 ? toSeconds(t - a.header.stamp) / span : 0.0;
-  return interpolate(a.pose, b.pose, s);
-}
+std::optional<Pose3> FirePerceptionNode::poseAt(Time t) const { return history_->at(t, kMaxPoseGapS); }
 
 std::optional<msgs::PanTiltState> FirePerceptionNode::panTiltAt(Time t) const {
   if (pan_tilt_.empty()) return std::nullopt;
@@ -88,11 +64,7 @@ std::optional<msgs::PanTiltState> FirePerceptionNode::panTiltAt(Time t) const {
   return *best;
 }
 
-std::optional<msgs::Pose> FirePerceptionNode::latestPose() const {
-  if (history_) return history_->latest();
-  if (poses_.empty()) return std::nullopt;
-  return poses_.back();
-}
+std::optional<msgs::Pose> FirePerceptionNode::latestPose() const { return history_->latest(); }
 
 void FirePerceptionNode::onSweep(const msgs::PointCloud& sweep) {
   // Each point with the pose of its own time (the sweep takes 0.1 s while the robot moves).

@@ -14,6 +14,31 @@
 namespace brigade::sim {
 
 namespace {
+/// The pixel box [u0, u1] x [v0, v1] that the corners in front of the camera project into (x
+/// forward, y left, z up in the camera frame); returns how many corners lie behind it.
+int projectedBounds(const std::vector<Eigen::Vector3d>& corners, const Pose3& world_to_camera, const msgs::CameraIntrinsics& k,
+                    int w, int h, int& u0, int& u1, int& v0, int& v1) {
+  u0 = w, u1 = -1, v0 = h, v1 = -1;
+  int behind = 0;
+  for (const auto& c : corners) {
+    const Eigen::Vector3d q = world_to_camera * c;
+    if (q.x() <= 1e-3) {
+      ++behind;
+      continue;
+    }
+    const double uf = k.fx * (-q.y() / q.x()) + k.cx;
+    const double vf = k.fy * (-q.z() / q.x()) + k.cy;
+    u0 = std::min(u0, static_cast<int>(std::floor(uf)));
+    u1 = std::max(u1, static_cast<int>(std::floor(uf)));
+    v0 = std::min(v0, static_cast<int>(std::floor(vf)));
+    v1 = std::max(v1, static_cast<int>(std::floor(vf)));
+  }
+  return behind;
+}
+}  // namespace
+
+
+namespace {
 
 /// Sample positions of the coarse background grid along one image axis, and for each pixel its
 /// nearest sample and the sample at or below it.
@@ -157,20 +182,7 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
       for (double a : {-1.0, 1.0})
         for (double z : {0.0, flame_height}) corners.push_back(flame_base + a * flame_half_width * flame_lateral + z * up);
     int u0 = w, u1 = -1, v0 = h, v1 = -1;
-    int behind = 0;
-    for (const auto& c : corners) {
-      const Eigen::Vector3d q = world_to_camera * c;
-      if (q.x() <= 1e-3) {
-        ++behind;
-        continue;
-      }
-      const double uf = intrinsics_.fx * (-q.y() / q.x()) + intrinsics_.cx;
-      const double vf = intrinsics_.fy * (-q.z() / q.x()) + intrinsics_.cy;
-      u0 = std::min(u0, static_cast<int>(std::floor(uf)));
-      u1 = std::max(u1, static_cast<int>(std::floor(uf)));
-      v0 = std::min(v0, static_cast<int>(std::floor(vf)));
-      v1 = std::max(v1, static_cast<int>(std::floor(vf)));
-    }
+    const int behind = projectedBounds(corners, world_to_camera, intrinsics_, w, h, u0, u1, v0, v1);
     if (behind == static_cast<int>(corners.size())) continue;      // all behind the camera
     if (behind > 0) u0 = 0, v0 = 0, u1 = w - 1, v1 = h - 1;  // straddling the camera plane: test every pixel
     u0 = std::max(u0, 0), v0 = std::max(v0, 0), u1 = std::min(u1, w - 1), v1 = std::min(v1, h - 1);
@@ -249,20 +261,8 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
       for (double a : {-1.0, 1.0})
         for (double b : {-1.0, 1.0}) corners.push_back(hs.centre + a * hs.half_u * hs.u_axis + b * hs.half_v * hs.v_axis);
     }
-    int u0 = w, u1 = -1, v0 = h, v1 = -1, behind = 0;
-    for (const auto& c : corners) {
-      const Eigen::Vector3d q = world_to_camera * c;
-      if (q.x() <= 1e-3) {
-        ++behind;
-        continue;
-      }
-      const double uf = intrinsics_.fx * (-q.y() / q.x()) + intrinsics_.cx;
-      const double vf = intrinsics_.fy * (-q.z() / q.x()) + intrinsics_.cy;
-      u0 = std::min(u0, static_cast<int>(std::floor(uf)));
-      u1 = std::max(u1, static_cast<int>(std::floor(uf)));
-      v0 = std::min(v0, static_cast<int>(std::floor(vf)));
-      v1 = std::max(v1, static_cast<int>(std::floor(vf)));
-    }
+    int u0 = w, u1 = -1, v0 = h, v1 = -1;
+    const int behind = projectedBounds(corners, world_to_camera, intrinsics_, w, h, u0, u1, v0, v1);
     if (behind == static_cast<int>(corners.size())) continue;
     if (behind > 0) u0 = 0, v0 = 0, u1 = w - 1, v1 = h - 1;
     u0 = std::max(u0, 0), v0 = std::max(v0, 0), u1 = std::min(u1, w - 1), v1 = std::min(v1, h - 1);
