@@ -49,6 +49,11 @@ struct RobotRecord {
 };
 
 
+/// Robots with the same planning grid share it.
+std::string navigationKey(const robot::OnboardConfig& c) {
+  return fmt::format("{} {} {} {}", c.kind, c.navigation.resolution_m, c.navigation.inflation_m, fmt::join(c.navigation.floor_slice_m, ","));
+}
+
 const char* eventName(msgs::TaskEvent::Kind k) {
   switch (k) {
     case msgs::TaskEvent::Kind::Started: return "started";
@@ -132,7 +137,7 @@ nlohmann::json runTrial(const TrialRequest& request) {
     if (!likelihoods.count(c.localization.sigma_m))
       likelihoods[c.localization.sigma_m] = std::make_unique<map::LikelihoodGrid>(
           map::LikelihoodGrid::loadOrBuild(prior, c.localization.sigma_m, request.cache_dir / "likelihood"));
-    const std::string key = fmt::format("{} {} {} {}", c.kind, c.navigation.resolution_m, c.navigation.inflation_m, fmt::join(c.navigation.floor_slice_m, ","));
+    const std::string key = navigationKey(c);
     if (!nav_grids.count(key)) nav_grids[key] = std::make_unique<map::NavGrid>(robot::navigationGrid(c, prior));
   }
 
@@ -161,7 +166,7 @@ nlohmann::json runTrial(const TrialRequest& request) {
     robot::PriorMapView view;
     view.grid = &prior;
     view.likelihood = likelihoods.at(c.localization.sigma_m).get();
-    view.navigation = nav_grids.at(fmt::format("{} {} {} {}", c.kind, c.navigation.resolution_m, c.navigation.inflation_m, fmt::join(c.navigation.floor_slice_m, ","))).get();
+    view.navigation = nav_grids.at(navigationKey(c)).get();
     view.calibration = calibration;
     stacks.push_back(std::make_unique<robot::OnboardStack>(bus, team, t, c, view, root.child("robot").child(r.name), out));
 

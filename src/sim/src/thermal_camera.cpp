@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "brigade/sim/world.hpp"
 
@@ -14,12 +15,16 @@
 namespace brigade::sim {
 
 namespace {
-/// The pixel box [u0, u1] x [v0, v1] that the corners in front of the camera project into (x
-/// forward, y left, z up in the camera frame); returns how many corners lie behind it.
-int projectedBounds(const std::vector<Eigen::Vector3d>& corners, const Pose3& world_to_camera, const msgs::CameraIntrinsics& k,
-                    int w, int h, int& u0, int& u1, int& v0, int& v1) {
-  u0 = w, u1 = -1, v0 = h, v1 = -1;
-  int behind = 0;
+/// The pixel box [u0, u1] x [v0, v1], inside the image, that corners project into (camera frame x
+/// forward, y left, z up): nothing when every corner is behind the camera or the box is off the
+/// image, the whole image when the corners straddle the camera plane.
+struct PixelBox {
+  int u0, u1, v0, v1;
+};
+std::optional<PixelBox> projectedBounds(const std::vector<Eigen::Vector3d>& corners, const Pose3& world_to_camera,
+                                        const msgs::CameraIntrinsics& k, int w, int h) {
+  PixelBox b{w, -1, h, -1};
+  std::size_t behind = 0;
   for (const auto& c : corners) {
     const Eigen::Vector3d q = world_to_camera * c;
     if (q.x() <= 1e-3) {
@@ -28,12 +33,16 @@ int projectedBounds(const std::vector<Eigen::Vector3d>& corners, const Pose3& wo
     }
     const double uf = k.fx * (-q.y() / q.x()) + k.cx;
     const double vf = k.fy * (-q.z() / q.x()) + k.cy;
-    u0 = std::min(u0, static_cast<int>(std::floor(uf)));
-    u1 = std::max(u1, static_cast<int>(std::floor(uf)));
-    v0 = std::min(v0, static_cast<int>(std::floor(vf)));
-    v1 = std::max(v1, static_cast<int>(std::floor(vf)));
+    b.u0 = std::min(b.u0, static_cast<int>(std::floor(uf)));
+    b.u1 = std::max(b.u1, static_cast<int>(std::floor(uf)));
+    b.v0 = std::min(b.v0, static_cast<int>(std::floor(vf)));
+    b.v1 = std::max(b.v1, static_cast<int>(std::floor(vf)));
   }
-  return behind;
+  if (behind == corners.size()) return std::nullopt;
+  if (behind > 0) return PixelBox{0, w - 1, 0, h - 1};
+  b = {std::max(b.u0, 0), std::min(b.u1, w - 1), std::max(b.v0, 0), std::min(b.v1, h - 1)};
+  if (b.u0 > b.u1 || b.v0 > b.v1) return std::nullopt;
+  return b;
 }
 }  // namespace
 
@@ -159,6 +168,18 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
   const Pose3 world_to_camera = camera_pose.inverse();
   const Eigen::Vector3d o = camera_pose.translation();
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // Occlusion of a hot surface at `depth` along pixel (u, v)'s ray `d`: from the coarse depth of
+  // the four samples around the pixel; a real ray where they disagree (an occluder's edge).
+  auto visibleAt = [&](int u, int v, const Eigen::Vector3d& d, double depth) {
+    const float limit = static_cast<float>(depth) - static_cast<float>(0.05 + 0.02 * depth);
+    const int i0 = su.lower[u], j0 = sv.lower[v];
+    const int i1 = std::min<int>(i0 + 1, static_cast<int>(gw) - 1), j1 = std::min<int>(j0 + 1, static_cast<int>(gh) - 1);
+    int nearer = 0;
+    for (int j : {j0, j1})
+      for (int i : {i0, i1}) nearer += sample_depth[static_cast<std::size_t>(j) * gw + i] < limit;
+    if (nearer == 0) return true;
+    return nearer < 4 && !scene.caster->cast(Ray{origin, d.cast<float>(), 0.0f, limit}).hit();
+  };
   for (std::size_t fi = 0; fi < scene.fires.size(); ++fi) {
     const Fire& fire = scene.fires[fi];
     const FireAppearance* look = fi < scene.appearance.size() ? &scene.appearance[fi] : nullptr;
@@ -181,11 +202,9 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
     if (flame)
       for (double a : {-1.0, 1.0})
         for (double z : {0.0, flame_height}) corners.push_back(flame_base + a * flame_half_width * flame_lateral + z * up);
-    int u0 = w, u1 = -1, v0 = h, v1 = -1;
-    const int behind = projectedBounds(corners, world_to_camera, intrinsics_, w, h, u0, u1, v0, v1);
-    if (behind == static_cast<int>(corners.size())) continue;      // all behind the camera
-    if (behind > 0) u0 = 0, v0 = 0, u1 = w - 1, v1 = h - 1;  // straddling the camera plane: test every pixel
-    u0 = std::max(u0, 0), v0 = std::max(v0, 0), u1 = std::min(u1, w - 1), v1 = std::min(v1, h - 1);
+    const auto box = projectedBounds(corners, world_to_camera, intrinsics_, w, h);
+    if (!box) continue;
+    const int u0 = box->u0, u1 = box->u1, v0 = box->v0, v1 = box->v1;
     const double plate_offset = (fire.position - o).dot(fire.normal);  // < 0: the camera is in front
     const double flame_offset = (flame_base - o).dot(flame_normal);
     std::atomic<int> visible_pixels{0};  // an integer sum: the same whatever the order
@@ -221,18 +240,7 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
           }
         }
         if (!std::isfinite(depth) || depth > params_.max_range_m) continue;
-        // Occlusion from the coarse depth of the four samples around the pixel; a real ray where
-        // they disagree (an occluder's edge crosses this cell).
-        const float margin = static_cast<float>(0.05 + 0.02 * depth);
-        const float limit = static_cast<float>(depth) - margin;
-        const int i0 = su.lower[u], j0 = sv.lower[v];
-        const int i1 = std::min<int>(i0 + 1, static_cast<int>(gw) - 1), j1 = std::min<int>(j0 + 1, static_cast<int>(gh) - 1);
-        int nearer = 0;
-        for (int j : {j0, j1})
-          for (int i : {i0, i1}) nearer += sample_depth[static_cast<std::size_t>(j) * gw + i] < limit;
-        bool visible = nearer == 0;
-        if (nearer > 0 && nearer < 4) visible = !scene.caster->cast(Ray{origin, d.cast<float>(), 0.0f, limit}).hit();
-        if (!visible) continue;
+        if (!visibleAt(u, v, d, depth)) continue;
         float& out = img.celsius[static_cast<std::size_t>(v) * w + u];
         out = std::max(out, static_cast<float>(reading));
         ++counted;
@@ -261,12 +269,9 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
       for (double a : {-1.0, 1.0})
         for (double b : {-1.0, 1.0}) corners.push_back(hs.centre + a * hs.half_u * hs.u_axis + b * hs.half_v * hs.v_axis);
     }
-    int u0 = w, u1 = -1, v0 = h, v1 = -1;
-    const int behind = projectedBounds(corners, world_to_camera, intrinsics_, w, h, u0, u1, v0, v1);
-    if (behind == static_cast<int>(corners.size())) continue;
-    if (behind > 0) u0 = 0, v0 = 0, u1 = w - 1, v1 = h - 1;
-    u0 = std::max(u0, 0), v0 = std::max(v0, 0), u1 = std::min(u1, w - 1), v1 = std::min(v1, h - 1);
-    if (u0 > u1 || v0 > v1) continue;
+    const auto box = projectedBounds(corners, world_to_camera, intrinsics_, w, h);
+    if (!box) continue;
+    const int u0 = box->u0, u1 = box->u1, v0 = box->v0, v1 = box->v1;
     tbb::parallel_for(tbb::blocked_range<int>(v0, v1 + 1, 8), [&](const tbb::blocked_range<int>& rows) {
       for (int v = rows.begin(); v != rows.end(); ++v)
         for (int u = u0; u <= u1; ++u) {
@@ -285,15 +290,7 @@ ThermalCamera::Frame ThermalCamera::render(const ThermalScene& scene, const Pose
             }
           }
           if (!std::isfinite(depth) || depth > params_.max_range_m) continue;
-          const float limit = static_cast<float>(depth) - static_cast<float>(0.05 + 0.02 * depth);
-          const int i0 = su.lower[u], j0 = sv.lower[v];
-          const int i1 = std::min<int>(i0 + 1, static_cast<int>(gw) - 1), j1 = std::min<int>(j0 + 1, static_cast<int>(gh) - 1);
-          int nearer = 0;
-          for (int j : {j0, j1})
-            for (int i : {i0, i1}) nearer += sample_depth[static_cast<std::size_t>(j) * gw + i] < limit;
-          bool visible = nearer == 0;
-          if (nearer > 0 && nearer < 4) visible = !scene.caster->cast(Ray{origin, d.cast<float>(), 0.0f, limit}).hit();
-          if (!visible) continue;
+          if (!visibleAt(u, v, d, depth)) continue;
           float& out = img.celsius[static_cast<std::size_t>(v) * w + u];
           out = std::max(out, static_cast<float>(hs.celsius));
         }

@@ -86,21 +86,23 @@ void Station::sendGoal(Tracked& t) {
   t.client->sendGoal(t.spec.mission, std::move(cb), secondsToDuration(params_.resend_s));
 }
 
+bool Station::inTakeoffZone(const Eigen::Vector3d& p) const {
+  return hasTakeoffZone() && (p.head<2>().array() >= params_.takeoff_min.array()).all() &&
+         (p.head<2>().array() <= params_.takeoff_max.array()).all();
+}
+
 bool Station::takeoffZoneFree(const Tracked& candidate) const {
-  const bool zone = (params_.takeoff_max.array() > params_.takeoff_min.array()).all();
   for (const auto& o : robots_) {
     if (&o == &candidate || !o.spec.uav || !o.launched || o.done) continue;
     const auto it = states_.find(o.spec.name);
     if (it == states_.end() || !fresh(o.spec.name)) return false;  // no news of the last one to take off: wait
     const Eigen::Vector3d p = it->second.pose.translation();
-    const bool in_zone = !zone || ((p.head<2>().array() >= params_.takeoff_min.array()).all() &&
-                                   (p.head<2>().array() <= params_.takeoff_max.array()).all());
     if (!it->second.airborne) {
       if (bus_->now().seconds() - o.launch_time_s < 120.0) return false;  // about to take off
       continue;                                                          // never took off: not in the way
     }
     // Airborne: it holds the zone until it has left it (no zone: until it has climbed clear).
-    if (zone ? in_zone : p.z() < params_.takeoff_clear_height_m) return false;
+    if (hasTakeoffZone() ? inTakeoffZone(p) : p.z() < params_.takeoff_clear_height_m) return false;
   }
   return true;
 }
@@ -147,10 +149,6 @@ void Station::supervise() {
   }
 
   // Separation: the later UAV of a pair that comes too close is held until they are apart.
-  const bool zone = (params_.takeoff_max.array() > params_.takeoff_min.array()).all();
-  auto inZone = [&](const Eigen::Vector3d& p) {
-    return zone && (p.head<2>().array() >= params_.takeoff_min.array()).all() && (p.head<2>().array() <= params_.takeoff_max.array()).all();
-  };
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     Tracked& b = robots_[j];
     if (!b.spec.uav || !fresh(b.spec.name)) continue;
@@ -161,7 +159,7 @@ void Station::supervise() {
       const Tracked& a = robots_[i];
       if (!a.spec.uav || !fresh(a.spec.name)) continue;
       const auto& sa = states_.at(a.spec.name);
-      if (!sa.airborne || !sb.airborne || inZone(sa.pose.translation()) || inZone(sb.pose.translation())) continue;
+      if (!sa.airborne || !sb.airborne || inTakeoffZone(sa.pose.translation()) || inTakeoffZone(sb.pose.translation())) continue;
       const double d = (sa.pose.translation() - sb.pose.translation()).norm();
       if (d < closest_d) {
         closest_d = d;

@@ -89,6 +89,9 @@ class Station {
   void launch(Tracked& t);
   bool takeoffZoneFree(const Tracked& candidate) const;
   bool fresh(const std::string& robot) const;
+  bool hasTakeoffZone() const { return (params_.takeoff_max.array() > params_.takeoff_min.array()).all(); }
+  /// Over the take-off zone (false when there is none).
+  bool inTakeoffZone(const Eigen::Vector3d& p) const;
   void every(double hz, void (Station::*fn)());
 
   comm::Bus* bus_;
