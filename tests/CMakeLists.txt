@@ -139,8 +139,9 @@ endif()
 # brigade bt: the paper's missions validate; Nav2's trees load with their model; the docking
 # example is rejected as BT.CPP 4.10 rejects it; bad trees exit 1 naming file, line and node.
 set(MISSIONS ${CMAKE_SOURCE_DIR}/scenarios/mbzirc2020_c3/missions)
+# 8 trees: the robot's own, common.xml's 4 and the 3 re-tasking trees of offered.xml.
 foreach(robot m600 m210 siar m210_2 m600_grand)
-  brigade_cli_test(bt_validate_mission_${robot} EXIT 0 MATCH "valid: 5 trees" ARGS bt validate ${MISSIONS}/${robot}.xml)
+  brigade_cli_test(bt_validate_mission_${robot} EXIT 0 MATCH "valid: 8 trees" ARGS bt validate ${MISSIONS}/${robot}.xml)
 endforeach()
 brigade_cli_test(bt_validate_nav2_route_graph EXIT 0 REQUIRES bt/nav2/nav2_tree_nodes.xml MATCH "valid.: true"
                  ARGS bt validate ${D}/bt/nav2/navigate_on_route_graph_w_recovery.xml --model ${D}/bt/nav2/nav2_tree_nodes.xml --json)
@@ -194,6 +195,11 @@ brigade_test(trial_test SOURCES trial_test.cpp DEPS nlohmann_json::nlohmann_json
 if(TARGET trial_test)
   target_compile_definitions(trial_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BRIGADE_PROGRAM="$<TARGET_FILE:brigade>")
   add_dependencies(trial_test brigade)
+endif()
+brigade_test(retask_test SOURCES retask_test.cpp DEPS nlohmann_json::nlohmann_json LABELS integration)
+if(TARGET retask_test)
+  target_compile_definitions(retask_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BRIGADE_PROGRAM="$<TARGET_FILE:brigade>")
+  add_dependencies(retask_test brigade)
 endif()
 brigade_test(readiness_test SOURCES readiness_test.cpp DEPS brigade::sim brigade::robot LABELS integration)
 if(TARGET readiness_test)

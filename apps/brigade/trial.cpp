@@ -106,6 +106,7 @@ nlohmann::json runTrial(const TrialRequest& request) {
     factory.registerBehaviorTreeFromFile(team.missionPath(t));
     (void)factory.createTree("");
     if (request.fast) c.odometry_source = "simulated";
+    if (request.fast) c.navigation.local_planner.rate_hz = std::min(c.navigation.local_planner.rate_hz, 2.0);  // local re-plans at 2 Hz
     configs.emplace(r.name, std::move(c));
   }
   if (request.fast)
@@ -264,21 +265,42 @@ nlohmann::json runTrial(const TrialRequest& request) {
     else j["water_on_target_l"] = outcomes[i].water_on_target_l;
     fires.push_back(j);
   }
-  // The team's plan: the fire each attack went for (the true fire nearest its goal).
+  // The team's plan: the fire each attack went for (the true fire nearest its goal); "retask"
+  // marks the attacks the station awarded (re-tasking), and an award not attacked is listed too.
+  auto nearestFire = [&](const Eigen::Vector3d& p) {
+    std::size_t best = 0;
+    double best_d = 1e9;
+    for (std::size_t i = 0; i < simulation.fires().size(); ++i) {
+      const double d = (simulation.fires()[i].position - p).norm();
+      if (d < best_d) best_d = d, best = i;
+    }
+    return std::make_pair(simulation.fires().empty() ? std::string() : simulation.fires()[best].name, best_d);
+  };
+  const auto& awards = station.statistics().awards;
   nlohmann::json allocation = nlohmann::json::object();
   for (const auto& r : records) {
     nlohmann::json list = nlohmann::json::array();
+    std::vector<bool> award_attacked(awards.size(), false);
     for (const auto& p : r->attacked) {
-      std::size_t best = 0;
-      double best_d = 1e9;
-      for (std::size_t i = 0; i < simulation.fires().size(); ++i) {
-        const double d = (simulation.fires()[i].position - p).norm();
-        if (d < best_d) best_d = d, best = i;
-      }
-      list.push_back({{"fire", simulation.fires().empty() ? "" : simulation.fires()[best].name}, {"goal_error_m", best_d}});
+      const auto [fire, error] = nearestFire(p);
+      bool retask = false;
+      for (std::size_t k = 0; k < awards.size(); ++k)
+        if (awards[k].robot == r->name && !awards[k].failed && (awards[k].fire - p).norm() < 2.0) retask = award_attacked[k] = true;
+      list.push_back({{"fire", fire}, {"goal_error_m", error}, {"retask", retask}, {"attacked", true}});
     }
+    for (std::size_t k = 0; k < awards.size(); ++k)
+      if (awards[k].robot == r->name && !awards[k].failed && !award_attacked[k]) {
+        const auto [fire, error] = nearestFire(awards[k].fire);
+        list.push_back({{"fire", fire}, {"goal_error_m", error}, {"retask", true}, {"attacked", false}});
+      }
     allocation[r->name] = list;
   }
+  // The station's re-tasking: every offer it made and every award (docs/trial.md).
+  nlohmann::json retask = {{"offers", station.statistics().offers}, {"awards", nlohmann::json::array()}};
+  for (const auto& a : awards)
+    retask["awards"].push_back({{"offer_id", a.offer_id}, {"robot", a.robot}, {"reported_by", a.reported_by}, {"fire", nearestFire(a.fire).first},
+                                {"position", {a.fire.x(), a.fire.y(), a.fire.z()}}, {"tree", a.tree_id}, {"time_s", a.time_s},
+                                {"path_cost_m", a.path_cost_m}, {"bids", a.bids}, {"accepted", a.accepted}, {"failed", a.failed}});
   nlohmann::json collisions = nlohmann::json::array();
   for (const auto& c : simulation.statistics().collisions) collisions.push_back({{"robot", c.robot}, {"time_s", c.time_s}, {"with", c.with}});
   nlohmann::json rmse = nlohmann::json::object();
@@ -359,6 +381,7 @@ nlohmann::json runTrial(const TrialRequest& request) {
       {"manual_mode", score.manual_mode},
       {"fires", fires},
       {"allocation", allocation},
+      {"retask", retask},
       {"collisions", collisions},
       {"sim_seconds", t},
       {"wall_seconds", wall_s},

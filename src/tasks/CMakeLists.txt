@@ -4,3 +4,4 @@ brigade_module(tasks
   PRIVATE_DEPS fmt::fmt)
 
 brigade_test(tasks_test SOURCES test/tasks_test.cpp test/fire_tasks_test.cpp test/extinguish_test.cpp DEPS brigade::tasks brigade::map)
+brigade_test(motion_tasks_test SOURCES test/motion_tasks_test.cpp DEPS brigade::tasks brigade::map)

@@ -13,6 +13,14 @@ odometry_source: loam
 odometry:
   deskew: true
 odometry_compute: {mean_ms: 25.0, jitter_ms: 5.0, min_ms: 10.0}
+# GoToGoal's local planner (docs/planning.md): the rolling 12 x 12 x 6 m grid at 0.2 m of the prior
+# map and the latest three OS1 sweeps, re-planned at every sweep (10 Hz; --fast: 2 Hz) towards the
+# point 5 m along the global path, with the global planner's margin.
+navigation:
+  local_planner:
+    rate_hz: 10.0
+    planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 0.8, scans_kept: 3}
+    compute: {mean_ms: 30.0, jitter_ms: 8.0, min_ms: 10.0}
 # Fire perception and extinguishing (robot::FireOnboardConfig): the cameras as calibrated, the
 # nozzle as mounted and the jet as measured on the bench (a 45-degree throw lands 3 m away).
 fire:

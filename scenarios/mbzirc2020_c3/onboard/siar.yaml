@@ -24,6 +24,17 @@ navigation:
   resolution_m: 0.2
   inflation_m: 0.45
   planner: {search: {cost_weight: 0.15, max_los_m: 1.5, cost_radius_m: 0.55}}
+  # GoToGoal's local planner: one layer from the Hokuyo's planar scans (obstacles 0.1-1.2 m above
+  # the base) and the prior map's floor band, 8 x 8 m at 0.1 m, re-planned at every scan (10 Hz).
+  # Off for now: with it SIAR met annex_inner's door jamb (trial1 seed 1, 47 s; the planar window's
+  # path through the 1.4 m door, tracked by pure pursuit); the global path alone passes it.
+  local_planner:
+    enabled: false
+    rate_hz: 10.0
+    planner: {size_m: [8.0, 8.0, 0.2], resolution_m: 0.1, lookahead_m: 3.0, inflation_m: 0.45, scans_kept: 2,
+              search: {cost_weight: 0.15, max_los_m: 1.5, cost_radius_m: 0.55}}
+    compute: {mean_ms: 20.0, jitter_ms: 5.0, min_ms: 8.0}
+    scan_offset_m: [0.4, 0.0, 0.35]
 # Fire perception and extinguishing (robot::FireOnboardConfig): the camera and the hose both sit
 # on the pan & tilt unit; the jet as measured on the bench (a 45-degree throw lands 2 m away).
 fire:

@@ -2,14 +2,73 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace brigade::control {
+
+namespace {
+double distanceToSegment(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+}  // namespace
 
 void UavTracker::setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading, bool hold_heading) {
   hold_heading_ = hold_heading;
   path_ = std::move(path);
   heading_ = heading;
   progress_ = 0;
+}
+
+Eigen::Vector3d UavTracker::carrot(const Eigen::Vector3d& p, const PathPosition& at) const {
+  // Path vertices after the closest point, with their distance along the path from it.
+  std::vector<std::pair<double, std::size_t>> ahead;
+  double along = 0;
+  Eigen::Vector3d prev = at.closest;
+  for (std::size_t i = at.segment + 1; i < path_.size() && along < params_.lookahead_m; ++i) {
+    along += (path_[i] - prev).norm();
+    prev = path_[i];
+    ahead.emplace_back(along, i);
+  }
+  double length = params_.lookahead_m;
+  for (;;) {
+    const Eigen::Vector3d c = pointAlong(path_, at, length);
+    double worst = 0;
+    double last_vertex = 0;  // the farthest vertex strictly before the carrot
+    for (const auto& [d, i] : ahead) {
+      if (d >= length - 1e-9) break;
+      worst = std::max(worst, distanceToSegment(path_[i], p, c));
+      last_vertex = d;
+    }
+    if (worst <= params_.max_chord_deviation_m || last_vertex <= 0) return c;
+    // Shorten: a quarter of the way back towards the last vertex passed, and at least to it.
+    length = std::max(last_vertex, length - std::max(0.1, 0.25 * (length - last_vertex)));
+    if (length <= last_vertex + 1e-9) return pointAlong(path_, at, last_vertex);  // the corner itself
+  }
+}
+
+double UavTracker::profileSpeed(const PathPosition& at) const {
+  const double a = params_.max_acceleration_m_s2;
+  const double remaining = std::max(0.0, pathLength(path_) - at.along_m);
+  double speed = std::sqrt(2.0 * a * std::max(0.0, remaining - 0.5 * params_.goal_tolerance_m));
+  // Sharp vertices ahead (within the distance it takes to stop from top speed).
+  const double horizon = params_.max_horizontal_m_s * params_.max_horizontal_m_s / (2.0 * a) + params_.lookahead_m;
+  double along = 0;
+  Eigen::Vector3d prev = at.closest;
+  for (std::size_t i = at.segment + 1; i + 1 < path_.size() && along < horizon; ++i) {
+    along += (path_[i] - prev).norm();
+    prev = path_[i];
+    const Eigen::Vector3d in = path_[i] - path_[i - 1], out = path_[i + 1] - path_[i];
+    if (in.norm() < 1e-6 || out.norm() < 1e-6) continue;
+    const double cos_turn = std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0);
+    if (cos_turn > std::cos(0.35)) continue;  // under 20 degrees: not a corner
+    // A right angle at corner_speed_m_s, gentler turns proportionally faster, sharper slower.
+    const double corner = params_.corner_speed_m_s * std::max(0.3, std::min(3.0, (1.0 + cos_turn) / 1.0));
+    speed = std::min(speed, std::sqrt(corner * corner + 2.0 * a * along));
+  }
+  return speed;
 }
 
 TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
@@ -35,20 +94,26 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
     const PathPosition at = closestOnPath(path_, p, progress_);
     progress_ = at.segment;
     out.cross_track_m = at.distance_m;
-    out.target = pointAlong(path_, at, params_.lookahead_m);
-    // Saturated proportional control per axis; the carrot keeps the speed up along the path and
-    // the goal term brings it down to stop there (v^2 <= 2 a d: the trapezoid's ramp down).
+    out.target = carrot(p, at);
+    // Proportional control towards the carrot, saturated per axis (horizontal and vertical
+    // limits, and the trapezoid's ramp down before corners and the goal: v^2 <= v_c^2 + 2 a d)
+    // by one common factor, so that the command keeps pointing at the carrot.
     const Eigen::Vector3d error = out.target - p;
-    const double stop_speed = std::sqrt(2.0 * params_.max_acceleration_m_s2 * std::max(0.0, to_goal - 0.5 * params_.goal_tolerance_m));
+    const double profile = std::min(profileSpeed(at), std::sqrt(2.0 * params_.max_acceleration_m_s2 * std::max(0.0, to_goal - 0.5 * params_.goal_tolerance_m)));
+    const double horizontal_limit = speed_limit_ ? std::min(*speed_limit_, params_.max_horizontal_m_s) : params_.max_horizontal_m_s;
+    desired = params_.gain_1_s * error;
+    double scale = 1.0;
     for (int i = 0; i < 3; ++i) {
-      const double horizontal_limit = speed_limit_ ? std::min(*speed_limit_, params_.max_horizontal_m_s) : params_.max_horizontal_m_s;
-      const double limit = std::min(i < 2 ? horizontal_limit : params_.max_vertical_m_s, stop_speed);
-      desired[i] = std::clamp(params_.gain_1_s * error[i], -limit, limit);
+      const double limit = std::min(i < 2 ? horizontal_limit : params_.max_vertical_m_s, profile);
+      if (std::abs(desired[i]) > limit) scale = std::min(scale, limit / std::abs(desired[i]));
     }
+    desired *= scale;
   }
-  // The ramp up: each axis changes by at most a * dt per call.
+  // The ramp up: the command changes by at most a * dt per call (as one vector, keeping its
+  // direction of change).
   const double step = params_.max_acceleration_m_s2 * std::max(dt, 0.0);
-  for (int i = 0; i < 3; ++i) last_[i] += std::clamp(desired[i] - last_[i], -step, step);
+  const Eigen::Vector3d change = desired - last_;
+  last_ += change.norm() > step ? Eigen::Vector3d(change * (step / change.norm())) : change;
   if (out.status == TrackingStatus::GoalReached) last_.setZero();
   out.command.linear = last_;
   const Eigen::Vector2d horizontal = last_.head<2>();

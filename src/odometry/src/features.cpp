@@ -1,6 +1,7 @@
 #include "brigade/odometry/features.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -97,6 +98,24 @@ bool onPlanarPatch(const OrganizedScan& scan, std::size_t i, const FeatureParams
   return es.eigenvalues()(0) < params.edge_planarity * es.eigenvalues()(1);
 }
 
+struct Candidate {
+  float curvature;
+  int index;
+};
+
+/// Calls `visit(index)` on the candidates in `less` order until it returns false, sorting only
+/// as far as the walk gets (a partial sort of the first few, the rest only when needed).
+template <class Less, class Visit>
+void walkInOrder(std::vector<Candidate>& c, const Less& less, Visit&& visit) {
+  constexpr std::size_t kFirst = 24;
+  const std::size_t head = std::min(kFirst, c.size());
+  std::partial_sort(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(head), c.end(), less);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (k == head) std::sort(c.begin() + static_cast<std::ptrdiff_t>(head), c.end(), less);
+    if (!visit(c[k].index)) return;
+  }
+}
+
 }  // namespace
 
 ScanFeatures extractFeatures(const OrganizedScan& scan, const FeatureParams& params) {
@@ -120,38 +139,54 @@ ScanFeatures extractFeatures(const OrganizedScan& scan, const FeatureParams& par
   };
 
   FeatureCloud less_flat_all;
-  std::vector<int> order;
+  less_flat_all.points.reserve(scan.size());
+  less_flat_all.ring.reserve(scan.size());
+  less_flat_all.time.reserve(scan.size());
+  std::vector<Candidate> edge_candidates, flat_candidates;
+  const auto sharpest_first = [](const Candidate& a, const Candidate& b) {
+    return a.curvature != b.curvature ? a.curvature > b.curvature : a.index < b.index;
+  };
+  const auto flattest_first = [](const Candidate& a, const Candidate& b) {
+    return a.curvature != b.curvature ? a.curvature < b.curvature : a.index > b.index;
+  };
   for (std::size_t r = 0; r < scan.rings(); ++r) {
     const int rb = static_cast<int>(scan.ring_begin[r]), re = static_cast<int>(scan.ring_begin[r + 1]);
     if (re - rb < 2 * h + 2) continue;
     for (int s = 0; s < params.sectors; ++s) {
       const int sb = rb + h + (re - rb - 2 * h) * s / params.sectors;
       const int se = rb + h + (re - rb - 2 * h) * (s + 1) / params.sectors;
-      order.clear();
-      for (int i = sb; i < se; ++i)
-        if (curvature[i] >= 0) order.push_back(i);
-      // Ties broken by index so the choice never depends on the sort implementation.
-      std::sort(order.begin(), order.end(), [&](int a, int b) {
-        return curvature[a] != curvature[b] ? curvature[a] > curvature[b] : a < b;
-      });
+      // A-LOAM sorts the sector by curvature and walks it from the sharpest end for edges, from
+      // the flattest for planes; both walks stop after a few points. The same walks here: the
+      // candidates above the edge threshold in descending order (ties by index), those below it
+      // in ascending order (ties by descending index, A-LOAM's reverse walk), each sorted
+      // lazily, a few at a time, as the walk goes.
+      edge_candidates.clear();
+      flat_candidates.clear();
+      for (int i = sb; i < se; ++i) {
+        if (curvature[i] < 0) continue;
+        if (curvature[i] > params.edge_curvature)
+          edge_candidates.push_back({curvature[i], i});
+        else if (curvature[i] < params.edge_curvature)
+          flat_candidates.push_back({curvature[i], i});
+      }
       int sharp = 0;
-      for (int i : order) {
-        if (curvature[i] <= params.edge_curvature) break;
-        if (picked[i] || onPlanarPatch(scan, static_cast<std::size_t>(i), params)) continue;
+      walkInOrder(edge_candidates, sharpest_first, [&](int i) {
+        if (picked[i] || onPlanarPatch(scan, static_cast<std::size_t>(i), params)) return true;
         ++sharp;
-        if (sharp > params.less_sharp_per_sector) break;
+        if (sharp > params.less_sharp_per_sector) return false;
         label[i] = sharp <= params.sharp_per_sector ? 2 : 1;
         suppress(i, rb, re);
-      }
+        return true;
+      });
       int flat = 0;
-      for (auto it = order.rbegin(); it != order.rend() && flat < params.flat_per_sector; ++it) {
-        const int i = *it;
-        if (curvature[i] >= params.edge_curvature) break;
-        if (picked[i]) continue;
+      walkInOrder(flat_candidates, flattest_first, [&](int i) {
+        if (flat >= params.flat_per_sector) return false;
+        if (picked[i]) return true;
         ++flat;
         label[i] = -1;
         suppress(i, rb, re);
-      }
+        return flat < params.flat_per_sector;
+      });
       for (int i = sb; i < se; ++i) {
         if (label[i] > 0 || curvature[i] < 0) continue;
         less_flat_all.push(scan.points[i], scan.ring[i], scan.time[i]);
@@ -169,24 +204,39 @@ ScanFeatures extractFeatures(const OrganizedScan& scan, const FeatureParams& par
 
 FeatureCloud voxelDownsample(const FeatureCloud& cloud, double voxel_m) {
   const float inv = static_cast<float>(1.0 / voxel_m);
-  std::unordered_map<std::uint64_t, std::uint32_t> slot;
-  slot.reserve(cloud.size());
+  // Open addressing in one flat table (a node-based map allocated once per voxel, and those
+  // allocations were a tenth of LOAM's time). Voxels keep the order of their first point.
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // voxelKey uses 63 bits: never this
+  std::size_t capacity = 16;
+  while (capacity < 2 * cloud.size()) capacity *= 2;
+  const int shift = 64 - std::countr_zero(capacity);
+  std::vector<std::uint64_t> keys(capacity, kEmpty);
+  std::vector<std::uint32_t> slots(capacity);
   std::vector<Eigen::Vector3f> sum;
   std::vector<double> time_sum;
   std::vector<std::uint32_t> count;
+  sum.reserve(cloud.size());
+  time_sum.reserve(cloud.size());
+  count.reserve(cloud.size());
   FeatureCloud out;
+  out.ring.reserve(cloud.size());
   const bool timed = cloud.time.size() == cloud.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto [it, inserted] = slot.try_emplace(map::voxelKey(cloud.points[i], inv), static_cast<std::uint32_t>(sum.size()));
-    if (inserted) {
+    const std::uint64_t key = map::voxelKey(cloud.points[i], inv);
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
+    while (keys[h] != kEmpty && keys[h] != key) h = (h + 1) & (capacity - 1);
+    if (keys[h] == kEmpty) {
+      keys[h] = key;
+      slots[h] = static_cast<std::uint32_t>(sum.size());
       sum.push_back(cloud.points[i]);
       time_sum.push_back(timed ? cloud.time[i] : 0.0);
       count.push_back(1);
       out.ring.push_back(cloud.ring[i]);
     } else {
-      sum[it->second] += cloud.points[i];
-      time_sum[it->second] += timed ? cloud.time[i] : 0.0;
-      count[it->second]++;
+      const std::uint32_t k = slots[h];
+      sum[k] += cloud.points[i];
+      time_sum[k] += timed ? cloud.time[i] : 0.0;
+      count[k]++;
     }
   }
   out.points.resize(sum.size());

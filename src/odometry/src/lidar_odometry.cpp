@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "brigade/odometry/pose_solver.hpp"
 #include "neighbourhood.hpp"
@@ -50,18 +52,23 @@ double smallestEigenvalue(const Eigen::Matrix3d& m) {
 }
 
 /// Removes the components of `v` along the eigenvectors of `information` whose eigenvalue is
-/// below `threshold` (the solution remapping of Zhang et al.). Returns whether any was removed.
-bool keepConstrained(Eigen::Vector3d& v, const Eigen::Matrix3d& information, double threshold) {
+/// below `threshold` (the solution remapping of Zhang et al.). Returns whether any was removed;
+/// `removed_directions` (if given) becomes the projector onto them.
+bool keepConstrained(Eigen::Vector3d& v, const Eigen::Matrix3d& information, double threshold,
+                     Eigen::Matrix3d* removed_directions = nullptr) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(information);
   bool removed = false;
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  if (removed_directions) removed_directions->setZero();
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d e = es.eigenvectors().col(i);
-    if (es.eigenvalues()(i) < threshold)
+    if (es.eigenvalues()(i) < threshold) {
       removed = true;
-    else
+      if (removed_directions) *removed_directions += e * e.transpose();
+    } else {
       out += e * e.dot(v);
+    }
   }
   v = out;
   return removed;
@@ -164,6 +171,11 @@ OdometryEstimate LidarOdometry::process(const msgs::PointCloud& cloud, double st
   if (scans_ > 0 && dt > 0 && est.reliable) {
     motion_ = previous.inverse() * map_from_lidar;
     motion_dt_ = dt;
+  } else if (scans_ > 0 && usable && !unconstrained_translation_.isZero()) {
+    // Nor is a velocity held along a direction this scan could not measure: the prediction
+    // along it stops (map frame, then back to the lidar frame the motion is applied in).
+    const Eigen::Matrix3d R = map_from_lidar.linear();
+    motion_.translation() = R.transpose() * (Eigen::Matrix3d::Identity() - unconstrained_translation_) * R * motion_.translation();
   }
   map_from_lidar_ = map_from_lidar;
   last_stamp_ = stamp_s;
@@ -278,6 +290,7 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
                                const std::optional<Pose3>& sweep_rotation, const std::optional<Eigen::Quaterniond>& imu,
                                OdometryEstimate& est) {
   const auto& p = params_.mapping;
+  unconstrained_translation_.setZero();
   const FeatureCloud corner_queries = subsample(voxelDownsample(current.less_sharp, p.corner_voxel_m), p.max_corner_queries);
   const FeatureCloud surf_queries = subsample(voxelDownsample(current.less_flat, p.surf_voxel_m), p.max_surf_queries);
   FeatureCloud corners = corner_queries, surfs = surf_queries;
@@ -287,8 +300,8 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
   Pose3 T = guess;
   std::vector<LineMatch> lines;
   std::vector<PlaneMatch> planes;
-  Eigen::Vector3f nb[32];
-  float d2[32];
+  std::vector<std::optional<LineMatch>> line_slots;
+  std::vector<std::optional<PlaneMatch>> plane_slots;
   bool degenerate = false;
   for (int iter = 0; iter < p.iterations; ++iter) {
     lines.clear();
@@ -301,31 +314,48 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
     const Eigen::Vector3d c = T.translation();
     const Eigen::Matrix3f R = T.linear().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
-    for (const auto& q : corners.points) {
-      const Eigen::Vector3f x = R * q + t;
-      if (edge_map_.nearest(x, k, nb, d2) < k || d2[k - 1] > max_sq) continue;
-      const Neighbourhood nh = principalAxes(nb, k);
-      if (nh.eigenvalues(2) <= p.line_eigen_ratio * nh.eigenvalues(1)) continue;
-      const Eigen::Vector3d u = nh.axes.col(2);
-      lines.push_back({x.cast<double>() - c, nh.mean + 0.1 * u - c, nh.mean - 0.1 * u - c});
-    }
-    for (const auto& q : surfs.points) {
-      const Eigen::Vector3f x = R * q + t;
-      if (plane_map_.nearest(x, k, nb, d2) < k || d2[k - 1] > max_sq) continue;
-      // The plane through the neighbours' centroid along their least-spread direction. (A-LOAM
-      // solves n . x = -1, which breaks down for planes through the map origin: here the ground
-      // under the robot's start.)
-      const Neighbourhood nh = principalAxes(nb, k);
-      // A plane, not a line: neighbours along one ring's arc fit any plane through the arc, and
-      // the tilted normals they give pull a climbing UAV's pitch (0.03 rad per metre climbed).
-      if (!(nh.eigenvalues(1) > p.plane_min_spread * nh.eigenvalues(2))) continue;
-      const Eigen::Vector3d n = nh.axes.col(0);
-      const double d = -n.dot(nh.mean);
-      bool flat = true;
-      for (std::size_t i = 0; i < k && flat; ++i) flat = std::abs(n.dot(nb[i].cast<double>()) + d) <= p.plane_residual_m;
-      if (!flat) continue;
-      planes.push_back({x.cast<double>() - c, n, d + n.dot(c)});
-    }
+    // The correspondence search (most of LOAM's time) runs in parallel: each query writes its
+    // own slot and the matches are collected in query order, so the result does not depend on
+    // the thread count.
+    line_slots.assign(corners.size(), std::nullopt);
+    plane_slots.assign(surfs.size(), std::nullopt);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, corners.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      Eigen::Vector3f nb[32];
+      float d2[32];
+      for (std::size_t qi = range.begin(); qi != range.end(); ++qi) {
+        const Eigen::Vector3f x = R * corners.points[qi] + t;
+        if (edge_map_.nearest(x, k, nb, d2) < k || d2[k - 1] > max_sq) continue;
+        const Neighbourhood nh = principalAxes(nb, k);
+        if (nh.eigenvalues(2) <= p.line_eigen_ratio * nh.eigenvalues(1)) continue;
+        const Eigen::Vector3d u = nh.axes.col(2);
+        line_slots[qi] = LineMatch{x.cast<double>() - c, nh.mean + 0.1 * u - c, nh.mean - 0.1 * u - c};
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surfs.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      Eigen::Vector3f nb[32];
+      float d2[32];
+      for (std::size_t qi = range.begin(); qi != range.end(); ++qi) {
+        const Eigen::Vector3f x = R * surfs.points[qi] + t;
+        if (plane_map_.nearest(x, k, nb, d2) < k || d2[k - 1] > max_sq) continue;
+        // The plane through the neighbours' centroid along their least-spread direction. (A-LOAM
+        // solves n . x = -1, which breaks down for planes through the map origin: here the
+        // ground under the robot's start.)
+        const Neighbourhood nh = principalAxes(nb, k);
+        // A plane, not a line: neighbours along one ring's arc fit any plane through the arc,
+        // and the tilted normals they give pull a climbing UAV's pitch (0.03 rad per metre).
+        if (!(nh.eigenvalues(1) > p.plane_min_spread * nh.eigenvalues(2))) continue;
+        const Eigen::Vector3d n = nh.axes.col(0);
+        const double d = -n.dot(nh.mean);
+        bool flat = true;
+        for (std::size_t i = 0; i < k && flat; ++i) flat = std::abs(n.dot(nb[i].cast<double>()) + d) <= p.plane_residual_m;
+        if (!flat) continue;
+        plane_slots[qi] = PlaneMatch{x.cast<double>() - c, n, d + n.dot(c)};
+      }
+    });
+    for (const auto& m : line_slots)
+      if (m) lines.push_back(*m);
+    for (const auto& m : plane_slots)
+      if (m) planes.push_back(*m);
     est.edge_matches = static_cast<int>(lines.size());
     est.plane_matches = static_cast<int>(planes.size());
     if (est.edge_matches + est.plane_matches < params_.degeneracy.min_features) {
@@ -344,7 +374,8 @@ Pose3 LidarOdometry::scanToMap(const ScanFeatures& current, const Pose3& guess, 
     est.translation_support = smallestEigenvalue(inc.translation_information);
     est.rotation_support = smallestEigenvalue(inc.rotation_information);
     // Along directions the matches do not constrain, keep the prediction.
-    degenerate |= keepConstrained(inc.translation, inc.translation_information, params_.degeneracy.min_translation_support);
+    degenerate |= keepConstrained(inc.translation, inc.translation_information, params_.degeneracy.min_translation_support,
+                                  &unconstrained_translation_);
     degenerate |= keepConstrained(inc.rotation, inc.rotation_information, params_.degeneracy.min_rotation_support);
     T = applyIncrement(inc, c, T);
   }

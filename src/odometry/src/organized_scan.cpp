@@ -38,13 +38,22 @@ OrganizedScan organizeScan(const msgs::PointCloud& cloud, const FeatureParams& p
   };
   std::vector<float> ph(keep.size());
   for (std::size_t k = 0; k < keep.size(); ++k) ph[k] = phase(keep[k]);
+  // A stable sort by (ring, phase), done as a stable bucketing by ring and then a stable sort of
+  // each ring by phase, which a LIDAR's own order (column by column) already satisfies: the same
+  // order as one stable_sort of the whole cloud, without its cost.
+  std::vector<std::uint32_t> ring_start(rings + 1, 0);
+  for (std::size_t k = 0; k < keep.size(); ++k) ring_start[(has_ring ? cloud.ring[keep[k]] : 0) + 1u]++;
+  for (std::size_t r = 0; r < rings; ++r) ring_start[r + 1] += ring_start[r];
   std::vector<std::uint32_t> order(keep.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const auto ra = has_ring ? cloud.ring[keep[a]] : 0, rb = has_ring ? cloud.ring[keep[b]] : 0;
-    if (ra != rb) return ra < rb;
-    return ph[a] < ph[b];
-  });
+  {
+    std::vector<std::uint32_t> fill(ring_start.begin(), ring_start.end() - 1);
+    for (std::uint32_t k = 0; k < keep.size(); ++k) order[fill[has_ring ? cloud.ring[keep[k]] : 0]++] = k;
+  }
+  const auto by_phase = [&](std::uint32_t a, std::uint32_t b) { return ph[a] < ph[b]; };
+  for (std::size_t r = 0; r < rings; ++r) {
+    const auto b = order.begin() + ring_start[r], e = order.begin() + ring_start[r + 1];
+    if (!std::is_sorted(b, e, by_phase)) std::stable_sort(b, e, by_phase);
+  }
 
   out.points.reserve(order.size());
   out.time.reserve(order.size());

@@ -168,16 +168,28 @@ std::optional<tasks::LockOnZone> FirePerceptionNode::lockOnZone(const std::strin
   return aim->zone;
 }
 
-std::optional<Eigen::Vector3d> FirePerceptionNode::fireOnBody(const ThermalCameraConfig& cam, const Eigen::Vector3d& target_map) const {
+std::optional<Eigen::Vector3d> FirePerceptionNode::fireSeenInMap(const ThermalCameraConfig& cam, const Eigen::Vector3d& target_map) const {
   const auto* frame = perception_.latest(cam.name);
   if (!frame || toSeconds(bus_->now() - frame->stamp) > kMaxFrameAgeS) return std::nullopt;
   const auto blob = perception_.blobOf(cam.name, target_map);
-  const auto body = poseAt(frame->stamp);
-  if (!blob || !body) return std::nullopt;
+  if (!blob) return std::nullopt;
   const Eigen::Vector3d origin = frame->view.T_map_camera.translation();
   const Eigen::Vector3d ray = (frame->view.T_map_camera.linear() * cam.model().ray(blob->centroid)).normalized();
-  const Eigen::Vector3d fire_map = origin + ray * (target_map - origin).norm();
-  return yawOnly(*body).inverse() * fire_map;
+  return origin + ray * (target_map - origin).norm();
+}
+
+std::optional<Eigen::Vector3d> FirePerceptionNode::fireSeenInMap(const std::string& mount, const Eigen::Vector3d& target_map) const {
+  const auto* cam = config_.fire.byMount(mount);
+  return cam ? fireSeenInMap(*cam, target_map) : std::nullopt;
+}
+
+std::optional<Eigen::Vector3d> FirePerceptionNode::fireOnBody(const ThermalCameraConfig& cam, const Eigen::Vector3d& target_map) const {
+  const auto fire_map = fireSeenInMap(cam, target_map);
+  const auto* frame = perception_.latest(cam.name);
+  if (!fire_map || !frame) return std::nullopt;
+  const auto body = poseAt(frame->stamp);
+  if (!body) return std::nullopt;
+  return yawOnly(*body).inverse() * *fire_map;
 }
 
 std::optional<Eigen::Vector2d> FirePerceptionNode::aimJoints(const std::string& mount, const Eigen::Vector3d& target_map) const {

@@ -26,6 +26,8 @@ void NavigationParams::visit(ParamVisitor& v) {
   v.group("uav_tracker", uav_tracker, "UAV path tracker");
   v.group("ugv_tracker", ugv_tracker, "UGV pure pursuit");
   v.group("motion", motion, "motion task timeouts and tolerances");
+  v.group("local_planner", local_planner, "GoToGoal's local planner on the latest LIDAR scans");
+  v.check(local_planner.planner.inflation_m <= inflation_m + 1e-9, "local_planner", "planner.inflation_m must not exceed inflation_m (the local grid would block the global path's cells)");
   v.check(floor_slice_m.size() != 2 || floor_slice_m[1] > floor_slice_m[0], "floor_slice_m", "must be [min, max] with max > min");
 }
 

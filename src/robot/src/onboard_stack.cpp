@@ -29,9 +29,20 @@ struct OnboardStack::Tasks {
   tasks::TaskServer<tasks::FollowPathGoal, tasks::FollowPathFeedback, tasks::FollowPathResult> s_follow;
   tasks::TaskServer<tasks::FireDetection3DGoal, tasks::FireDetection3DFeedback, tasks::FireDetection3DResult> s_detect;
   tasks::TaskServer<tasks::FireExtinguishGoal, tasks::FireExtinguishFeedback, tasks::FireExtinguishResult> s_extinguish;
+  // GoToGoal's local planner: fed with every LIDAR sweep (UAVs: the OS1's clouds; the UGV: its
+  // planar scans), each re-plan charged through its own ComputeStage.
+  planning::LocalPlanner local;
+  comm::ComputeStage local_compute;
+  std::vector<comm::Subscription> local_feeds;
+
+  static planning::LocalPlannerParams localParams(const OnboardConfig& c) {
+    planning::LocalPlannerParams p = c.navigation.local_planner.planner;
+    p.planar = c.kind == "ugv";
+    return p;
+  }
 
   Tasks(comm::Bus& bus, const std::string& robot, const OnboardConfig& c, BusPlatform& platform, BusExtinguisher& ext,
-        FirePerceptionNode& perception, planning::GlobalPlanner& planner)
+        FirePerceptionNode& perception, planning::GlobalPlanner& planner, const map::VoxelGrid* prior, const RandomStream& local_stream)
       : take_off(platform, c.navigation.motion),
         land(platform, c.navigation.motion),
         go_to(platform, planner, c.navigation.uav_tracker, c.navigation.ugv_tracker, c.navigation.motion),
@@ -42,7 +53,25 @@ struct OnboardStack::Tasks {
         s_go_to(bus, tasks::taskAction(robot, "go_to_goal"), go_to, 10.0),
         s_follow(bus, tasks::taskAction(robot, "follow_path"), follow, 10.0),
         s_detect(bus, tasks::taskAction(robot, "fire_detection_3d"), detect, 5.0),
-        s_extinguish(bus, tasks::taskAction(robot, "fire_extinguish"), extinguish, 10.0) {
+        s_extinguish(bus, tasks::taskAction(robot, "fire_extinguish"), extinguish, 10.0),
+        local(localParams(c), prior),
+        local_compute(bus, c.navigation.local_planner.compute, local_stream) {
+    if (c.navigation.local_planner.enabled) {
+      go_to.useLocalPlanner(local, local_compute, c.navigation.local_planner);
+      // The sensor's pose: the robot's latest localized pose and the mounting (a sweep is 0.1 s).
+      if (c.kind == "ugv") {
+        Pose3 mount = Pose3::Identity();
+        mount.translation() = c.navigation.local_planner.scan_offset_m;
+        local_feeds.push_back(bus.subscribe<msgs::LaserScan>(robot + "/scan", [this, &platform, mount](const msgs::LaserScan& m) {
+          if (platform.state().localized) local.addScan(m, platform.state().pose * mount);
+        }));
+      } else {
+        const Pose3 mount = c.lidar.pose();
+        local_feeds.push_back(bus.subscribe<msgs::PointCloud>(robot + "/lidar/points", [this, &platform, mount](const msgs::PointCloud& m) {
+          if (platform.state().localized) local.addCloud(m, platform.state().pose * mount);
+        }));
+      }
+    }
     // The behaviours this platform has the hardware for.
     if (c.kind == "ugv") {
       behaviours.push_back(std::make_unique<tasks::UgvWaterBehaviour>(perception, ext));
@@ -97,9 +126,20 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
   planning::GlobalPlannerParams planner = config_.navigation.planner;
   planner.search.cost_radius_m = std::max(planner.search.cost_radius_m, config_.navigation.inflation_m);
   planner_ = std::make_unique<planning::GlobalPlanner>(*map.navigation, planner);
-  tasks_ = std::make_unique<Tasks>(bus, name_, config_, *platform_, *extinguisher_, *perception_, *planner_);
+  tasks_ = std::make_unique<Tasks>(bus, name_, config_, *platform_, *extinguisher_, *perception_, *planner_, map.grid, stream.child("local_planner_compute"));
   executor_ = std::make_unique<tasks::MissionExecutor>(bus, name_, tasks::MissionExecutorParams{10.0, std::move(log_dir)});
   executor_->clients().setReadinessCheck([this] { return ready(); });
+  responder_ = std::make_unique<FireOfferResponder>(bus, name_, uav, me.mission.empty() ? std::filesystem::path() : team.missionPath(me), *planner_, [this] {
+    ResponderSituation s;
+    const auto p = platform_->state();
+    s.position = p.pose.translation();
+    s.airborne = p.airborne;
+    s.ready = ready();
+    s.mission_running = executor_->running();
+    s.retasked = executor_->suspended() > 0;
+    if (const auto& payload = extinguisher_->payload()) s.water_l = payload->water_litres, s.blankets = payload->blankets_held;
+    return s;
+  });
 
   subscriptions_.push_back(bus.subscribe<msgs::PointCloud>(name_ + "/lidar/points", [this](const msgs::PointCloud& m) { last_lidar_ = m.header.stamp; }));
   subscriptions_.push_back(bus.subscribe<msgs::Imu>(name_ + "/imu", [this](const msgs::Imu& m) { last_imu_ = m.header.stamp; }));
@@ -143,7 +183,7 @@ void OnboardStack::report() {
   st.ready = st.not_ready_because.empty();
   bus_->publish(name_ + "/state", std::move(st));
   for (const auto& f : perception_->tracks())
-    if (tasks_->detect.confirmed(f)) bus_->publish(name_ + "/fires", f);
+    if (tasks_->detect.confirmed(f)) bus_->publish(name_ + "/fires", responder_->flagged(f));
   bus_->callAfter(std::chrono::milliseconds(500), [this, alive = alive_] {
     if (*alive) report();
   });

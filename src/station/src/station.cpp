@@ -1,6 +1,7 @@
 #include "brigade/station/station.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -17,7 +18,17 @@ void StationParams::visit(ParamVisitor& v) {
   v.value("supervise_hz", supervise_hz, "launch and separation checks per second [Hz]", positive<double>());
   v.value("stale_s", stale_s, "a robot's state older than this is not used [s]", positive<double>());
   v.value("resend_s", resend_s, "unanswered goals and go orders are sent again after [s]", positive<double>());
+  v.value("retask", retask, "offer the fires nobody attacks and award the cheapest bid");
+  v.value("fire_merge_m", fire_merge_m, "fire reports this close are one fire [m]", positive<double>());
+  v.value("unattended_after_s", unattended_after_s, "a fire nobody claims this long is offered [s]", {.min = 0.0});
+  v.value("bid_window_s", bid_window_s, "bids are taken this long after an offer [s]", positive<double>());
+  v.value("reoffer_s", reoffer_s, "an offer nobody took is made again after [s]", positive<double>());
+  v.value("floor_height_m", floor_height_m, "height of one floor, for the offer's floor [m]", positive<double>());
 }
+
+namespace {
+std::string point(const Eigen::Vector3d& p) { return fmt::format("{:.3f};{:.3f};{:.3f}", p.x(), p.y(), p.z()); }
+}  // namespace
 
 Station::Station(comm::Bus& bus, std::vector<StationRobot> robots, StationParams params)
     : bus_(&bus), params_(params), alive_(std::make_shared<bool>(true)) {
@@ -31,6 +42,10 @@ Station::Station(comm::Bus& bus, std::vector<StationRobot> robots, StationParams
       const auto key = std::make_pair(f.robot, f.fire_id);
       if (!fires_.count(key)) ++stats_.fires_reported;
       fires_[key] = f;
+    }));
+    subscriptions_.push_back(bus.subscribe<msgs::FireBid>(name + "/fire_bid", [this, name](const msgs::FireBid& b) {
+      for (auto& inc : incidents_)
+        if (inc.state == Incident::State::Offered && inc.offer_id == b.offer_id && b.robot == name) inc.bids[name] = b;
     }));
     robots_.push_back(std::move(t));
   }
@@ -187,6 +202,126 @@ void Station::supervise() {
       bus_->publish(b.spec.name + "/hold", h);
     }
   }
+  if (params_.retask) retask();
+}
+
+void Station::retask() {
+  const double now = bus_->now().seconds();
+  // The reports, merged: each joins the nearest fire within fire_merge_m, or starts one.
+  for (auto& inc : incidents_) inc.claimed = inc.out = false;
+  for (const auto& [key, f] : fires_) {
+    Incident* best = nullptr;
+    double best_d = params_.fire_merge_m;
+    for (auto& inc : incidents_) {
+      const double d = (inc.position - f.position).norm();
+      if (d <= best_d) best_d = d, best = &inc;
+    }
+    if (!best) {
+      incidents_.emplace_back();
+      best = &incidents_.back();
+      best->position = f.position;
+      best->reported_by = f.robot;
+    }
+    if (f.covariance.trace() < best->position_trace && best->state == Incident::State::Watching) {
+      best->position = f.position;  // the best estimate, until it is offered
+      best->position_trace = f.covariance.trace();
+    }
+    if (best->kind == msgs::FireKind::Unknown) best->kind = f.kind;
+    best->claimed = best->claimed || f.claimed;
+    best->out = best->out || f.out;
+  }
+  for (std::size_t i = 0; i < incidents_.size(); ++i) {
+    Incident& inc = incidents_[i];
+    if (inc.state == Incident::State::Awarded || inc.state == Incident::State::Attended) continue;
+    if (inc.claimed || inc.out) {  // a robot's mission goes for it (or it is out): not ours to give
+      inc.state = Incident::State::Attended;
+      continue;
+    }
+    if (inc.unclaimed_since < 0) inc.unclaimed_since = now;
+    if (inc.state == Incident::State::Watching && now - inc.unclaimed_since >= params_.unattended_after_s && now >= inc.next_offer_at) {
+      msgs::FireOffer offer;
+      offer.header = {bus_->now(), "map"};
+      offer.offer_id = inc.offer_id = ++next_offer_id_;
+      offer.kind = inc.kind;
+      offer.floor = static_cast<int>(std::floor(std::max(0.0, inc.position.z()) / params_.floor_height_m));
+      offer.position = inc.position;
+      offer.reported_by = inc.reported_by;
+      offer.needs = inc.kind == msgs::FireKind::Outdoor ? msgs::FireOffer::Payload::Blanket : msgs::FireOffer::Payload::Water;
+      inc.state = Incident::State::Offered;
+      inc.offered_at = now;
+      inc.bids.clear();
+      ++stats_.offers;
+      bus_->publish("team/fire_offer", offer);
+      logger("station")->info("offer {}: {} fire at ({:.1f}, {:.1f}, {:.1f}) reported by {}", offer.offer_id, static_cast<int>(offer.kind),
+                              offer.position.x(), offer.position.y(), offer.position.z(), offer.reported_by);
+    } else if (inc.state == Incident::State::Offered && now - inc.offered_at >= params_.bid_window_s) {
+      award(i);
+    }
+  }
+}
+
+void Station::award(std::size_t index) {
+  Incident& inc = incidents_[index];
+  const double now = bus_->now().seconds();
+  // The cheapest bid from a robot with the payload for the fire (its last state says so); ties
+  // go to the robot's name (the map's order), so the award is the same on every run.
+  const msgs::FireBid* best = nullptr;
+  Tracked* winner = nullptr;
+  std::size_t bids = 0;
+  for (const auto& [name, b] : inc.bids) {
+    if (b.refused) continue;
+    const auto st = states_.find(name);
+    if (st != states_.end() && (inc.kind == msgs::FireKind::Outdoor ? !st->second.has_blanket : st->second.water_litres <= 0)) continue;
+    Tracked* t = nullptr;
+    for (auto& r : robots_)
+      if (r.spec.name == name) t = &r;
+    if (!t) continue;
+    ++bids;
+    if (!best || b.path_cost_m < best->path_cost_m) best = &b, winner = t;
+  }
+  if (!best) {
+    inc.state = Incident::State::Watching;
+    inc.next_offer_at = now + params_.reoffer_s;
+    logger("station")->info("offer {}: no bid, offered again in {:.0f} s", inc.offer_id, params_.reoffer_s);
+    return;
+  }
+  StationAward a;
+  a.offer_id = inc.offer_id;
+  a.robot = best->robot;
+  a.reported_by = inc.reported_by;
+  a.tree_id = best->tree_id;
+  a.kind = inc.kind;
+  a.fire = inc.position;
+  a.time_s = now;
+  a.path_cost_m = best->path_cost_m;
+  a.bids = bids;
+  const std::size_t award_index = stats_.awards.size();
+  stats_.awards.push_back(a);
+  inc.state = Incident::State::Awarded;
+
+  msgs::MissionGoal goal;
+  goal.tree_file = winner->spec.mission.tree_file;
+  goal.tree_id = best->tree_id;
+  goal.inputs = winner->spec.mission.inputs;  // home and landing zone, as the robot's own mission has them
+  goal.inputs.emplace_back("fire", point(inc.position));
+  for (const auto& kv : best->inputs) goal.inputs.push_back(kv);
+  logger("station")->info("offer {}: awarded to {} ({:.1f} m, {} bids), tree {}", a.offer_id, a.robot, a.path_cost_m, bids, a.tree_id);
+  MissionClient::Callbacks cb;
+  cb.on_state = [this, award_index, alive = alive_](comm::GoalState s) {
+    if (*alive && s == comm::GoalState::Active) stats_.awards[award_index].accepted = true;
+  };
+  cb.on_result = [this, index, award_index, alive = alive_](comm::GoalState s, const std::optional<msgs::MissionResult>&) {
+    if (!*alive) return;
+    StationAward& aw = stats_.awards[award_index];
+    if (s == comm::GoalState::Rejected || (s == comm::GoalState::Lost && !aw.accepted)) {
+      aw.failed = true;  // the fire goes back to the pool
+      Incident& i = incidents_[index];
+      i.state = Incident::State::Watching;
+      i.next_offer_at = bus_->now().seconds() + params_.reoffer_s;
+      logger("station")->warn("offer {}: {} did not take the award", aw.offer_id, aw.robot);
+    }
+  };
+  winner->client->sendGoal(goal, std::move(cb), secondsToDuration(params_.resend_s));
 }
 
 void Station::relay() {

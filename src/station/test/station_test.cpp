@@ -1,6 +1,9 @@
 // The station on its own, with scripted robots that report states: the launch order and
-// delays, the take-off zone lock, readiness, the relay and the separation holds.
+// delays, the take-off zone lock, readiness, the relay, the separation holds and re-tasking
+// (offers of unclaimed fires, bids, the award to the cheapest).
 #include <gtest/gtest.h>
+
+#include <map>
 
 #include "brigade/comm/in_process_network.hpp"
 #include "brigade/station/station.hpp"
@@ -20,13 +23,33 @@ struct FakeRobot {
   std::vector<msgs::HoldCommand> holds;
   std::unique_ptr<Server> server;
   Server::HandlePtr goal;
-  comm::Subscription go_sub, hold_sub;
+  std::vector<msgs::MissionGoal> goals;  ///< every goal received, in order
+  std::optional<double> bid_cost;        ///< what it bids on offers (none: it refuses)
+  std::vector<msgs::FireOffer> offers;
+  comm::Subscription go_sub, hold_sub, offer_sub;
   std::shared_ptr<bool> alive = std::make_shared<bool>(true);
   FakeRobot(comm::InProcessNetwork& net, std::string n, Eigen::Vector3d at) : bus(net, n), name(std::move(n)) {
     state.robot = name;
     state.pose.translation() = at;
     state.ready = true;
-    server = std::make_unique<Server>(bus, name + "/mission", [this](Server::HandlePtr h) { goal = h; return true; }, [](Server::HandlePtr) {});
+    state.water_litres = 10;
+    server = std::make_unique<Server>(bus, name + "/mission", [this](Server::HandlePtr h) {
+      goal = h;
+      goals.push_back(h->goal());
+      return true;
+    }, [](Server::HandlePtr) {});
+    offer_sub = bus.subscribe<msgs::FireOffer>("team/fire_offer", [this](const msgs::FireOffer& o) {
+      offers.push_back(o);
+      msgs::FireBid b;
+      b.robot = name;
+      b.offer_id = o.offer_id;
+      b.refused = !bid_cost;
+      b.refusal = bid_cost ? "" : "no tree";
+      b.path_cost_m = bid_cost.value_or(0);
+      b.tree_id = "OfferedFacadeFire";
+      b.inputs = {{"attack_point", "6;-10.5;2.5"}, {"facing", "1.5708"}};
+      bus.publish(name + "/fire_bid", b);
+    });
     go_sub = bus.subscribe<msgs::MissionCommand>(name + "/mission/go", [this](const msgs::MissionCommand&) {
       if (!go_at) go_at = bus.now().seconds();
     });
@@ -134,6 +157,109 @@ TEST_F(StationTest, RelaysTheTeamAndTheFiresReported) {
   EXPECT_EQ(team->robots[0].robot, "m600");
   ASSERT_EQ(team->fires.size(), 1u);
   EXPECT_EQ(team->fires[0].position, Eigen::Vector3d(6, -8, 0));
+}
+
+/// A fire report as a robot sends it on <robot>/fires.
+msgs::FireDetection fireReport(const std::string& robot, std::uint32_t id, Eigen::Vector3d at, bool claimed = false, bool out = false) {
+  msgs::FireDetection f;
+  f.robot = robot;
+  f.fire_id = id;
+  f.kind = msgs::FireKind::Facade;
+  f.position = at;
+  f.claimed = claimed;
+  f.out = out;
+  return f;
+}
+
+TEST_F(StationTest, OffersAnUnclaimedFireOnceAndAwardsTheCheapestBid) {
+  FakeRobot a(net, "m600", {10, -6, 5}), b(net, "m210_1", {20, -6, 5}), c(net, "m210_2", {0, -6, 5}), u(net, "siar", {-7, -8, 0});
+  b.bid_cost = 12.0;
+  c.bid_cost = 8.5;  // cheapest
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0), robot("m210_2", true, 0.0), robot("siar", false, 0.0)}, params);
+  station.start();
+  net.runFor(milliseconds(1000));
+  // m600 reports a fire it will not attack, m210_1 the same one 1 m off: one fire, one offer.
+  a.bus.publish("m600/fires", fireReport("m600", 2, {6, 0.6, 2.5}));
+  net.runFor(milliseconds(500));
+  b.bus.publish("m210_1/fires", fireReport("m210_1", 5, {6.8, 0.6, 2.0}));
+  net.runFor(milliseconds(static_cast<int>(params.unattended_after_s * 1000) - 1000));
+  EXPECT_TRUE(a.offers.empty()) << "not before it has been unclaimed for unattended_after_s";
+  net.runFor(milliseconds(1000));
+  ASSERT_EQ(a.offers.size(), 1u);
+  EXPECT_EQ(a.offers[0].kind, msgs::FireKind::Facade);
+  EXPECT_EQ(a.offers[0].floor, 0);
+  EXPECT_EQ(a.offers[0].needs, msgs::FireOffer::Payload::Water);
+  EXPECT_EQ(a.offers[0].reported_by, "m600");
+  EXPECT_TRUE(c.goals.size() == 1u) << "the award waits for the bid window";
+  net.runFor(milliseconds(static_cast<int>(params.bid_window_s * 1000) + 500));
+  ASSERT_EQ(c.goals.size(), 2u);  // its own mission, then the award
+  const msgs::MissionGoal& g = c.goals.back();
+  EXPECT_EQ(g.tree_file, "m210_2.xml") << "a tree of its own mission file";
+  EXPECT_EQ(g.tree_id, "OfferedFacadeFire");
+  std::map<std::string, std::string> in(g.inputs.begin(), g.inputs.end());
+  EXPECT_EQ(in["fire"], "6.000;0.600;2.500");
+  EXPECT_EQ(in["attack_point"], "6;-10.5;2.5") << "the bid's own inputs, passed back";
+  EXPECT_EQ(b.goals.size(), 1u);
+  ASSERT_EQ(station.statistics().awards.size(), 1u);
+  const StationAward& aw = station.statistics().awards[0];
+  EXPECT_EQ(aw.robot, "m210_2");
+  EXPECT_EQ(aw.reported_by, "m600");
+  EXPECT_EQ(aw.bids, 2u);
+  EXPECT_DOUBLE_EQ(aw.path_cost_m, 8.5);
+  EXPECT_TRUE(aw.accepted);
+  // Awarded: never offered again, though the reports go on.
+  for (int i = 0; i < 60; ++i) {
+    a.bus.publish("m600/fires", fireReport("m600", 2, {6, 0.6, 2.5}));
+    net.runFor(milliseconds(500));
+  }
+  EXPECT_EQ(a.offers.size(), 1u);
+  EXPECT_EQ(station.statistics().awards.size(), 1u);
+}
+
+TEST_F(StationTest, EqualBidsGoToTheRobotFirstByName) {
+  FakeRobot b(net, "m210_2", {20, -6, 5}), c(net, "m210_1", {0, -6, 5});
+  b.bid_cost = c.bid_cost = 10.0;
+  Station station(bus, {robot("m210_2", true, 0.0), robot("m210_1", true, 0.0)}, params);
+  station.start();
+  b.bus.publish("m210_2/fires", fireReport("m210_2", 1, {6, 0.6, 2.5}));
+  net.runFor(milliseconds(10000));
+  ASSERT_EQ(station.statistics().awards.size(), 1u);
+  EXPECT_EQ(station.statistics().awards[0].robot, "m210_1");
+}
+
+TEST_F(StationTest, NeverOffersAFireThatARobotClaimsOrReportsOut) {
+  FakeRobot a(net, "m600", {10, -6, 5}), b(net, "m210_1", {20, -6, 5});
+  b.bid_cost = 5.0;
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
+  station.start();
+  for (int i = 0; i < 30; ++i) {
+    a.bus.publish("m600/fires", fireReport("m600", 1, {6, 0.6, 2.5}));                // unclaimed by m600 ...
+    b.bus.publish("m210_1/fires", fireReport("m210_1", 4, {6.5, 0.6, 2.5}, true));    // ... but m210_1 goes for it
+    a.bus.publish("m600/fires", fireReport("m600", 2, {20, 0.6, 7.5}, false, true));  // out
+    net.runFor(milliseconds(500));
+  }
+  EXPECT_TRUE(a.offers.empty());
+  EXPECT_TRUE(station.statistics().awards.empty());
+}
+
+TEST_F(StationTest, OffersAgainWhenNobodyBid) {
+  FakeRobot a(net, "m600", {10, -6, 5});
+  params.reoffer_s = 10.0;
+  Station station(bus, {robot("m600", true, 0.0)}, params);
+  station.start();
+  a.bus.publish("m600/fires", fireReport("m600", 1, {6, 0.6, 2.5}));
+  net.runFor(milliseconds(10000));
+  ASSERT_EQ(a.offers.size(), 1u);
+  EXPECT_TRUE(station.statistics().awards.empty());
+  a.bid_cost = 3.0;
+  net.runFor(milliseconds(10000));
+  ASSERT_EQ(a.offers.size(), 2u);
+  EXPECT_NE(a.offers[1].offer_id, a.offers[0].offer_id);
+  EXPECT_NEAR(a.offers[1].header.stamp.seconds() - a.offers[0].header.stamp.seconds(), params.bid_window_s + params.reoffer_s, 0.5);
+  net.runFor(milliseconds(5000));
+  ASSERT_EQ(station.statistics().awards.size(), 1u);
+  EXPECT_EQ(station.statistics().awards[0].robot, "m600");
+  EXPECT_EQ(station.statistics().offers, 2u);
 }
 
 }  // namespace

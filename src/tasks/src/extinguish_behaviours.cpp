@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "brigade/core/angles.hpp"
+
 namespace brigade::tasks {
 
 namespace {
@@ -186,6 +188,14 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   water_start_ = ext_.waterLitres();
   target_ = goal.fire_position;
   ext_.pump(false);
+  // The attack distance the approach left us at, held while the servo works across the wall.
+  standoff_m_ = std::max(facade_.min_standoff_m, (yawOnly(platform_.state().pose).inverse() * target_).x());
+}
+
+double UavWaterBehaviour::standoffHold() const {
+  // Gusts push the UAV towards the wall too: the body x servo keeps the attack distance.
+  const double ahead = (yawOnly(platform_.state().pose).inverse() * target_).x();
+  return clampAbs(facade_.standoff_gain_1_s * (ahead - standoff_m_), facade_.max_speed_m_s);
 }
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
@@ -217,7 +227,8 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
         command(now, Eigen::Vector3d::Zero(), rate);
         if (t > 8 * s) return result.message = "uav_indoor_water: no fire seen while turning", TaskStep::Aborted;
       } else {
-        command(now, squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()), 0);
+        command(now, squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()) +
+                         Eigen::Vector3d(standoffHold(), 0, 0), 0);
         if (t > 8 * facade_.confirm_leg_s) return result.message = "uav_facade_water: no fire seen during the square manoeuvre", TaskStep::Aborted;
       }
       return TaskStep::Running;
@@ -253,7 +264,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
             clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
   } else {
     // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
-    command(now, Eigen::Vector3d(0, clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
+    command(now, Eigen::Vector3d(standoffHold(), clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
   }
   locked_ = zone->contains(fire->pixel) ? locked_ + 1 : 0;
   if (phase_ == Phase::Centre && locked_ >= lock_frames) {
@@ -303,9 +314,20 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
     phase_start_ = now;
   };
   // Nadir image: the top (v < cy) is ahead (+x), the left (u < cx) is +y.
-  auto centring = [&](const FireInImage& f) {
-    const Eigen::Vector2d e = image_centre_ - f.pixel;
-    return Eigen::Vector3d(clampAbs(p_.gain_m_s_per_px * e.y(), p_.max_speed_m_s), clampAbs(p_.gain_m_s_per_px * e.x(), p_.max_speed_m_s), 0);
+  // Where the fire is on the level body: as the latest frame places it in the map, else (out of
+  // view, pushed off by a gust) the goal's estimate, which the servo then holds the UAV over.
+  const Pose3 level = yawOnly(platform_.state().pose);
+  const auto seen = fire ? view_.fireSeenInMap("nadir", goal_.fire_position) : std::nullopt;
+  const Eigen::Vector3d offset = level.linear().transpose() * ((seen ? *seen : goal_.fire_position) - level.translation());
+  const bool placed = seen.has_value() || !fire;  // a view that cannot place frames: the pixel servo
+  auto servo = [&](double off) { return clampAbs(p_.position_gain_1_s * off, p_.max_speed_m_s); };
+  const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
+  // The velocity that centres the UAV over the fire, and whether it is centred.
+  auto centring = [&]() -> std::pair<Eigen::Vector3d, bool> {
+    if (placed) return {Eigen::Vector3d(servo(offset.x()), servo(offset.y()), 0), fire && offset.head<2>().norm() < p_.centre_tolerance_m};
+    const Eigen::Vector2d e = image_centre_ - fire->pixel;
+    return {Eigen::Vector3d(clampAbs(p_.gain_m_s_per_px * e.y(), p_.max_speed_m_s), clampAbs(p_.gain_m_s_per_px * e.x(), p_.max_speed_m_s), 0),
+            e.norm() < p_.centre_tolerance_px};
   };
   switch (phase_) {
     case Phase::Confirm:
@@ -316,33 +338,34 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
       command(now, squareManoeuvre(t, p_.confirm_speed_m_s, p_.confirm_leg_s, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()));
       if (t > 8 * p_.confirm_leg_s) return result.message = "uav_blanket: no fire seen during the confirmation manoeuvre", TaskStep::Aborted;
       return TaskStep::Running;
-    case Phase::Centre:
-      if (!fire) {
+    case Phase::Centre: {
+      if (fire) last_seen_ = now;
+      if (toSeconds(now - last_seen_) > p_.lost_centring_s) {
         command(now, Eigen::Vector3d::Zero());
-        if (t > 5) return result.message = "uav_blanket: the fire left the image while centring", TaskStep::Aborted;
-        return TaskStep::Running;
+        return result.message = "uav_blanket: the fire left the image while centring", TaskStep::Aborted;
       }
-      phase_start_ = last_seen_ = now;
-      command(now, centring(*fire));
-      if ((fire->pixel - image_centre_).norm() < p_.centre_tolerance_px) next(Phase::Descend);
+      const auto [v, centred] = centring();
+      command(now, fire || placed ? v : Eigen::Vector3d::Zero());
+      if (centred) next(Phase::Descend);
       return TaskStep::Running;
+    }
     case Phase::Descend: {
       if (fire) last_seen_ = now;
-      if (toSeconds(now - last_seen_) > 3.0) {
+      if (toSeconds(now - last_seen_) > p_.lost_descending_s) {
         command(now, Eigen::Vector3d::Zero());
         return result.message = "uav_blanket: the fire left the image while descending", TaskStep::Aborted;
       }
-      const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
-      Eigen::Vector3d v = fire ? centring(*fire) : Eigen::Vector3d::Zero();
+      Eigen::Vector3d v = fire || placed ? centring().first : Eigen::Vector3d::Zero();
       v.z() = clampAbs(dz, p_.max_speed_m_s);
       command(now, v);
       if (std::abs(dz) < 0.15) next(Phase::BackOff);
       return TaskStep::Running;
     }
     case Phase::BackOff:
-      // Backwards until the fire leaves the image (over the top edge), then unroll.
+      // Backwards until the fire leaves the image (over the top edge), then unroll; across and
+      // in height the servo holds the line over the fire.
       if (fire) {
-        command(now, Eigen::Vector3d(-p_.pass_speed_m_s, 0, 0));
+        command(now, Eigen::Vector3d(-p_.pass_speed_m_s, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
         return TaskStep::Running;
       }
       command(now, Eigen::Vector3d::Zero());
@@ -351,11 +374,11 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
       return TaskStep::Running;
     case Phase::Unrolled:
       // A moment for the blanket to hang, then forward over the fire.
-      command(now, Eigen::Vector3d::Zero());
+      command(now, Eigen::Vector3d(0, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
       if (t > 1.0) next(Phase::Pass);
       return TaskStep::Running;
     case Phase::Pass:
-      command(now, Eigen::Vector3d(p_.pass_speed_m_s, 0, 0));
+      command(now, Eigen::Vector3d(p_.pass_speed_m_s, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
       if (fire) seen_during_pass_ = true;
       if (seen_during_pass_ && !fire) {
         ext_.magnets(msgs::MagnetCommand::Group::Dropping, false);

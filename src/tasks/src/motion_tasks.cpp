@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "brigade/core/clock.hpp"
+#include "brigade/core/polyline.hpp"
+
 namespace brigade::tasks {
 
 namespace {
@@ -96,6 +99,12 @@ GoToGoalTask::GoToGoalTask(Platform& platform, planning::GlobalPlanner& planner,
                            MotionTaskParams params)
     : platform_(platform), planner_(planner), uav_(uav), ugv_(ugv), params_(params) {}
 
+void GoToGoalTask::useLocalPlanner(planning::LocalPlanner& local, comm::ComputeStage& compute, LocalPlanningParams params) {
+  local_ = &local;
+  compute_ = &compute;
+  local_params_ = params;
+}
+
 std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
   const PlatformState s = platform_.state();
   if (!s.localized) return "GoToGoal: not ready: no pose estimate yet";
@@ -103,22 +112,106 @@ std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
   if (!goal.waypoint.allFinite()) return "GoToGoal: the waypoint is not finite";
   Eigen::Vector3d to = goal.waypoint;
   if (!platform_.isUav()) to.z() = s.pose.translation().z();
+  // A goal inside inflated space (an attack point 2.5 m from a facade, for a robot whose margin
+  // is wider) goes to the nearest free cell: flying to it as given means flying into the wall.
+  checked_moved_ = false;
+  const map::NavGrid& grid = planner_.grid();
+  const auto& geo = grid.geometry();
+  Eigen::Vector3d probe = to;
+  if (grid.is2D()) probe.z() = geo.origin.z() + 0.5 * geo.resolution;
+  if (geo.contains(probe) && grid.blocked(geo.cellOf(probe))) {
+    Eigen::Vector3i cell;
+    bool moved = false;
+    if (!planning::nearestFreeCell(grid, to, params_.goal_free_radius_m, cell, moved))
+      return fmt::format("GoToGoal: no path: the goal ({:.2f}, {:.2f}, {:.2f}) is inside an (inflated) obstacle with no free cell within {} m",
+                         to.x(), to.y(), to.z(), params_.goal_free_radius_m);
+    Eigen::Vector3d free = geo.centerOf(cell);
+    if (grid.is2D()) free.z() = to.z();
+    to = free;
+    checked_moved_ = true;
+  }
+  checked_target_ = to;
   planned_ = planner_.plan(s.pose.translation(), to);
   if (!planned_.found) return "GoToGoal: no path: " + planned_.failure;
   return {};
 }
 
+void GoToGoalTask::track(std::vector<Eigen::Vector3d> path) {
+  tracked_ = path;
+  if (platform_.isUav()) uav_.setPath(std::move(path), goal_.yaw, goal_.hold_yaw);
+  else ugv_.setPath(std::move(path));
+}
+
 void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   goal_ = goal;
-  if (platform_.isUav()) {
-    uav_.setPath(planned_.points, goal.yaw, goal.hold_yaw);
-    uav_.setSpeedLimit(goal.max_speed_m_s);
-  }
-  else ugv_.setPath(planned_.points);
-  last_step_ = last_progress_ = now;
+  target_ = checked_target_;
+  target_moved_ = checked_moved_;
+  global_path_ = planned_.points;
+  if (platform_.isUav()) uav_.setSpeedLimit(goal.max_speed_m_s);
+  track(global_path_);
+  last_step_ = last_progress_ = next_local_ = now;
   last_position_ = platform_.state().pose.translation();
   best_remaining_ = planned_.length_m;
   travelled_ = 0;
+  local_failures_ = 0;
+  // Results of re-plans for the previous goal are dropped when they arrive.
+  ++local_state_->generation;
+  local_state_->in_flight = false;
+  local_state_->ready.reset();
+}
+
+void GoToGoalTask::applyLocal(const planning::LocalPlan& plan, const Eigen::Vector3d& p) {
+  if (plan.global_path_blocked) ++local_stats_.blocked_global_paths;
+  if (plan.found && plan.path.size() >= 2) {
+    ++local_stats_.found;
+    local_failures_ = 0;
+    // The local path to the look-ahead point, then the rest of the global path: the tracker
+    // still slows down for the goal only, and keeps going if the next re-plan is late.
+    std::vector<Eigen::Vector3d> path = plan.path;
+    if (!plan.goal_is_final) {
+      const PathPosition joint = closestOnPath(global_path_, plan.local_goal, 0, !platform_.isUav());
+      for (std::size_t i = joint.segment + 1; i < global_path_.size(); ++i) path.push_back(global_path_[i]);
+    }
+    if (!platform_.isUav())
+      for (auto& q : path) q.z() = p.z();
+    track(std::move(path));
+    return;
+  }
+  ++local_stats_.failed;
+  if (!plan.replan_global || ++local_failures_ < local_params_.failures_before_global_replan) return;
+  // The local planner asks for a global re-plan: from here, on the prior map.
+  local_failures_ = 0;
+  ++local_stats_.global_replans;
+  Eigen::Vector3d to = target_;
+  if (!platform_.isUav()) to.z() = p.z();
+  const planning::PlannedPath again = planner_.plan(p, to);
+  if (!again.found) return;  // keep the path it has (free on the prior map)
+  global_path_ = again.points;
+  track(global_path_);
+}
+
+void GoToGoalTask::stepLocal(Time now, const Eigen::Vector3d& p) {
+  auto& state = *local_state_;
+  if (state.ready) {
+    const planning::LocalPlan plan = std::move(*state.ready);
+    state.ready.reset();
+    applyLocal(plan, p);
+  }
+  if (state.in_flight || now < next_local_) return;
+  next_local_ = now + std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / local_params_.rate_hz));
+  // The plan is computed now, on the scans received so far, and used when the onboard computer
+  // would have finished it (the ComputeStage's latency; jobs queue behind each other).
+  Stopwatch clock;
+  planning::LocalPlan plan = local_->plan(p, global_path_);
+  local_stats_.wall_ms += clock.seconds() * 1e3;
+  ++local_stats_.plans;
+  state.in_flight = true;
+  compute_->runWhenDone([weak = std::weak_ptr<LocalState>(local_state_), generation = state.generation, plan = std::move(plan)]() mutable {
+    const auto shared = weak.lock();
+    if (!shared || shared->generation != generation) return;
+    shared->in_flight = false;
+    shared->ready = std::move(plan);
+  });
 }
 
 TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult& result) {
@@ -128,15 +221,21 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
   last_position_ = p;
   const double dt = std::max(1e-3, toSeconds(now - last_step_));
   last_step_ = now;
+  if (local_ && compute_ && local_params_.enabled) stepLocal(now, p);
   const control::TrackerOutput out = platform_.isUav() ? uav_.compute(s.pose, dt, now) : ugv_.compute(s.pose, now);
-  Eigen::Vector3d to_goal = goal_.waypoint - p;
+  Eigen::Vector3d to_goal = target_ - p;
   if (!platform_.isUav()) to_goal.z() = 0;
   const double remaining = to_goal.norm();
   feedback.position = result.position = p;
   feedback.remaining_m = remaining;
+  feedback.goal = target_;
+  feedback.goal_moved = target_moved_;
   result.travelled_m = travelled_;
   if (out.status == control::TrackingStatus::GoalReached || remaining < goal_.tolerance_m) {
     platform_.sendVelocity(stopCommand(now));
+    if (target_moved_)
+      result.message = fmt::format("GoToGoal: the waypoint ({:.2f}, {:.2f}, {:.2f}) was inside inflated space; went to the nearest free point ({:.2f}, {:.2f}, {:.2f})",
+                                   goal_.waypoint.x(), goal_.waypoint.y(), goal_.waypoint.z(), target_.x(), target_.y(), target_.z());
     return TaskStep::Succeeded;
   }
   if (remaining < best_remaining_ - 0.2) {
@@ -155,6 +254,9 @@ void GoToGoalTask::stop(GoToGoalResult& result) {
   const PlatformState s = platform_.state();
   result.position = s.pose.translation();
   result.travelled_m = travelled_;
+  ++local_state_->generation;  // a re-plan still computing is for a goal that is over
+  local_state_->in_flight = false;
+  local_state_->ready.reset();
   platform_.sendVelocity(stopCommand(s.stamp));
 }
 

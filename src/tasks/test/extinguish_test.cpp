@@ -283,7 +283,9 @@ TEST(Extinguish, OutOfReachAndLostFiresAbortWithThePumpOff) {
   World b;
   b.fire_at = Eigen::Vector3d(0.3, 0.0, 0.0);
   b.position = Eigen::Vector3d(0, 0, 5.0);
-  UavBlanketBehaviour blanket(b, b, b);
+  BlanketParams slow;
+  slow.max_speed_m_s = 0.6;  // still descending at step 60
+  UavBlanketBehaviour blanket(b, b, b, slow);
   FireExtinguishResult rb;
   int step = 0;
   const TaskStep s = run(blanket, b, {ExtinguishVariant::UavBlanket, b.fire_at}, 60, rb, [&] {

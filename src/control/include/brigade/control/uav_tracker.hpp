@@ -3,6 +3,11 @@
 // carrot on the path, with a trapezoidal speed profile (acceleration-limited changes of the
 // commanded velocity, slowing down to stop at the goal) and yaw alignment with the direction of
 // travel or a requested heading. Commands are world-frame velocities for the DJI interface.
+// It tracks the path, not the straight line to the goal: the carrot is pulled back along the
+// path until the chord from the robot to it stays within `max_chord_deviation_m` of every vertex
+// it passes (so a corner of an any-angle path, which hugs the inflated obstacles, is not cut), the
+// saturation keeps the command's direction (scaling all axes by the tightest limit), and the
+// speed ramps down before sharp turns as before the goal.
 
 #include <optional>
 #include <vector>
@@ -27,6 +32,8 @@ struct UavTrackerParams {
   double yaw_gain = 1.5;
   double goal_tolerance_m = 0.3;
   bool face_travel = true;  ///< turn the nose along the path (else hold the requested heading)
+  double max_chord_deviation_m = 0.15;  ///< how far the straight line to the carrot may leave the path [m]
+  double corner_speed_m_s = 0.5;        ///< speed through a right-angle turn (sharper: slower, gentler: faster)
   void visit(ParamVisitor& v) {
     v.value("lookahead_m", lookahead_m, "carrot distance along the path [m]", positive<double>());
     v.value("gain_1_s", gain_1_s, "proportional gain per axis [1/s]", positive<double>());
@@ -37,6 +44,8 @@ struct UavTrackerParams {
     v.value("yaw_gain", yaw_gain, "yaw rate per radian of heading error [1/s]", positive<double>());
     v.value("goal_tolerance_m", goal_tolerance_m, "distance at which the goal is reached [m]", positive<double>());
     v.value("face_travel", face_travel, "point the nose along the path");
+    v.value("max_chord_deviation_m", max_chord_deviation_m, "how far the line to the carrot may leave the path at a corner [m]", {.min = 0.01, .max = 5.0});
+    v.value("corner_speed_m_s", corner_speed_m_s, "speed through a right-angle turn [m/s]", positive<double>());
   }
 };
 
@@ -52,6 +61,12 @@ class UavTracker {
   /// (for the acceleration limit).
   TrackerOutput compute(const Pose3& pose, double dt, Time stamp);
   const UavTrackerParams& params() const { return params_; }
+  /// The carrot `lookahead_m` along the path from `at`, pulled back so that the chord from `p`
+  /// passes every path vertex before it within `max_chord_deviation_m`.
+  Eigen::Vector3d carrot(const Eigen::Vector3d& p, const PathPosition& at) const;
+  /// The fastest speed from which the robot can still slow down (at max_acceleration_m_s2) to the
+  /// corner speed of each sharp vertex ahead and to a stop at the goal.
+  double profileSpeed(const PathPosition& at) const;
 
  private:
   UavTrackerParams params_;

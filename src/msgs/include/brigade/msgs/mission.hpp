@@ -26,6 +26,10 @@ struct FireDetection {
   double peak_celsius = 0;
   std::uint32_t observations = 0;
   double confidence = 0;  ///< in [0, 1]: how sure the reporting robot is that this is a fire
+  /// On <robot>/fires: the reporting robot's mission goes for this fire (one of its
+  /// FireDetection3D results was this track). Unclaimed fires are the ones the station re-tasks.
+  bool claimed = false;
+  bool out = false;  ///< the reporting robot's FireExtinguish on it succeeded
 };
 
 enum class RobotKind : std::uint8_t { M600, M210, Siar };
@@ -51,6 +55,35 @@ struct TeamState {
   Header header;
   std::vector<RobotState> robots;
   std::vector<FireDetection> fires;
+};
+
+/// Re-tasking (station -> team, on "team/fire_offer"): a fire no robot's mission goes for,
+/// offered once to every robot. Robots with the payload for it answer with a FireBid; the
+/// cheapest bid is awarded with a MissionGoal on "<robot>/mission" naming the bid's tree.
+struct FireOffer {
+  Header header;
+  std::uint32_t offer_id = 0;  ///< unique in the run (a re-offer of the same fire gets a new one)
+  FireKind kind = FireKind::Unknown;
+  int floor = 0;               ///< from the fire's height (the station's floor height)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< "map"
+  std::string reported_by;     ///< the robot whose report it came from
+  enum class Payload : std::uint8_t { Water, Blanket };
+  Payload needs = Payload::Water;  ///< water for facade and indoor fires, a blanket for outdoor ones
+};
+
+/// A robot's answer to a FireOffer (robot -> station, on "<robot>/fire_bid"): the length of its
+/// own global planner's path from where it is to its attack point for the fire, or a refusal.
+struct FireBid {
+  Header header;
+  std::string robot;
+  std::uint32_t offer_id = 0;
+  bool refused = false;
+  std::string refusal;   ///< why not (no payload, no tree for the kind, busy, no path, ...)
+  double path_cost_m = 0;
+  std::string tree_id;   ///< the tree of its mission file it would run (the award names it)
+  /// Blackboard inputs the tree needs beyond "fire" (the attack point, the heading), passed
+  /// back unchanged in the award: the station plans nothing.
+  std::vector<std::pair<std::string, std::string>> inputs;
 };
 
 /// The station's separation order: hold (keep clear of `keep_clear_of`, hovering or backing off)

@@ -76,6 +76,11 @@ class LidarOdometry {
   Pose3 map_from_lidar_;                 ///< at the last sweep start
   Pose3 motion_ = Pose3::Identity();     ///< last sweep start -> this one (lidar frame)
   double motion_dt_ = 0;                 ///< seconds that motion took
+  /// Projector onto the translation directions the last scan-to-map left unconstrained (map
+  /// frame; zero when it constrained all three). The held velocity has no component along them:
+  /// beside a wall with nothing below, a climb's vertical velocity held through the degenerate
+  /// scans ran the height away by 7 m (the UAV had levelled off).
+  Eigen::Matrix3d unconstrained_translation_ = Eigen::Matrix3d::Zero();
   double last_stamp_ = 0;
   std::size_t scans_ = 0;
   ScanFeatures last_features_;

@@ -59,6 +59,7 @@ class FirePerceptionNode final : public tasks::FireTrackSource, public tasks::Th
   std::optional<Eigen::Vector2d> aimJoints(const std::string& camera, const Eigen::Vector3d& target_map) const override;
   void rememberDryPlate(const std::string& camera, const Eigen::Vector3d& target_map) override;
   bool learnFromWetSpot(const std::string& camera, const Eigen::Vector3d& target_map) override;
+  std::optional<Eigen::Vector3d> fireSeenInMap(const std::string& camera, const Eigen::Vector3d& target_map) const override;
 
   /// The aim correction learned from wet spots (pan, tilt) [rad].
   Eigen::Vector2d aimCorrection() const { return aim_correction_; }
@@ -87,6 +88,7 @@ class FirePerceptionNode final : public tasks::FireTrackSource, public tasks::Th
   /// The target's position on the body from the camera's latest frame: its blob's ray at the
   /// target's range. Nothing without a fresh frame showing it.
   std::optional<Eigen::Vector3d> fireOnBody(const ThermalCameraConfig& camera, const Eigen::Vector3d& target_map) const;
+  std::optional<Eigen::Vector3d> fireSeenInMap(const ThermalCameraConfig& camera, const Eigen::Vector3d& target_map) const;
 
   comm::Bus* bus_;
   std::string robot_;

@@ -32,6 +32,7 @@ struct NavigationParams {
   control::UavTrackerParams uav_tracker;
   control::PurePursuitParams ugv_tracker;
   tasks::MotionTaskParams motion;
+  tasks::LocalPlanningParams local_planner;  ///< GoToGoal's rolling-grid re-planning (planar for a UGV)
   void visit(ParamVisitor& v);
 };
 

@@ -25,6 +25,7 @@
 #include "brigade/map/voxel_grid.hpp"
 #include "brigade/robot/bus_extinguisher.hpp"
 #include "brigade/robot/bus_platform.hpp"
+#include "brigade/robot/fire_offer_responder.hpp"
 #include "brigade/robot/fire_perception_node.hpp"
 #include "brigade/robot/localization_node.hpp"
 #include "brigade/robot/odometry_node.hpp"
@@ -76,6 +77,7 @@ class OnboardStack {
   const BusPlatform& platform() const { return *platform_; }
   const SeparationGuard* guard() const { return guard_.get(); }
   const tasks::MissionExecutor& executor() const { return *executor_; }
+  const FireOfferResponder& responder() const { return *responder_; }
 
  private:
   struct Tasks;
@@ -94,6 +96,7 @@ class OnboardStack {
   std::unique_ptr<planning::GlobalPlanner> planner_;
   std::unique_ptr<Tasks> tasks_;
   std::unique_ptr<tasks::MissionExecutor> executor_;
+  std::unique_ptr<FireOfferResponder> responder_;  ///< re-tasking: claims on <robot>/fires, bids on offers
   std::optional<Time> last_lidar_, last_imu_, last_odom_;
   std::vector<comm::Subscription> subscriptions_;
   std::shared_ptr<bool> alive_;

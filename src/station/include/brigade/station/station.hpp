@@ -6,9 +6,18 @@
 // when two come closer than the minimum separation. It plans nothing and never sees the truth:
 // only what the robots report on the Bus. Robots carry on without it (comm outages).
 //
+// Re-tasking: a fire the robots report (merged across robots by distance) that none of them
+// claims (msgs::FireDetection::claimed: its mission goes for it) for `unattended_after_s` is
+// offered once on team/fire_offer; the robots answer on <robot>/fire_bid with their own
+// planners' path costs; after `bid_window_s` the cheapest bid (ties: the robot's name) is
+// awarded a MissionGoal on <robot>/mission naming the bid's tree of that robot's mission file,
+// with the fire ("fire" = "x;y;z") and the bid's inputs. The robot's own mission resumes when
+// the awarded tree ends. Nobody bid: offered again after `reoffer_s`. A fire reported out or
+// claimed, or awarded already, is never offered.
+//
 // Topics: in <robot>/state (RobotState), <robot>/fires (FireDetection); out team/state
-// (TeamState), <robot>/hold (HoldCommand), <robot>/mission/go (MissionCommand); the action
-// <robot>/mission (MissionGoal).
+// (TeamState), <robot>/hold (HoldCommand), <robot>/mission/go (MissionCommand), team/fire_offer
+// (FireOffer); in <robot>/fire_bid (FireBid); the action <robot>/mission (MissionGoal).
 
 #include <map>
 #include <memory>
@@ -46,6 +55,14 @@ struct StationParams {
   double supervise_hz = 5.0;
   double stale_s = 3.0;           ///< a robot's state older than this is not used
   double resend_s = 5.0;          ///< unanswered mission goals and go orders are sent again
+  bool retask = true;             ///< offer and award the fires nobody attacks
+  double fire_merge_m = 2.0;      ///< fire reports this close (any robots) are one fire
+  /// Unclaimed this long before it is offered: a robot's own detection claims its fire within a
+  /// tick or two of confirming it, so this only waits out the report that came first.
+  double unattended_after_s = 4.0;
+  double bid_window_s = 3.0;      ///< bids are taken this long after the offer
+  double reoffer_s = 20.0;        ///< an offer nobody took (or an award not accepted) is made again
+  double floor_height_m = 5.0;    ///< the offer's floor from the fire's height (the tower: 5 m)
   void visit(ParamVisitor& v);
 };
 
@@ -54,8 +71,22 @@ struct StationLaunch {
   double time_s = 0;
 };
 
+/// A re-task: the fire `robot` was sent to.
+struct StationAward {
+  std::uint32_t offer_id = 0;
+  std::string robot, reported_by, tree_id;
+  msgs::FireKind kind = msgs::FireKind::Unknown;
+  Eigen::Vector3d fire = Eigen::Vector3d::Zero();
+  double time_s = 0, path_cost_m = 0;
+  std::size_t bids = 0;   ///< bids received (refusals not counted)
+  bool accepted = false;  ///< the robot's mission service took the goal
+  bool failed = false;    ///< rejected, or no answer: the fire goes back to being offered
+};
+
 struct StationStatistics {
   std::vector<StationLaunch> launches;
+  std::vector<StationAward> awards;
+  std::uint64_t offers = 0;
   std::uint64_t holds = 0;         ///< hold orders given
   std::size_t fires_reported = 0;  ///< distinct fire reports relayed
 };
@@ -76,6 +107,17 @@ class Station {
 
  private:
   using MissionClient = comm::ActionClient<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult>;
+  struct Incident {  ///< a fire as the reports show it, merged across robots
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    double position_trace = 1e18;  ///< of the report the position comes from (the best one)
+    msgs::FireKind kind = msgs::FireKind::Unknown;
+    std::string reported_by;
+    enum class State { Watching, Offered, Awarded, Attended } state = State::Watching;
+    bool claimed = false, out = false;
+    double unclaimed_since = -1, offered_at = 0, next_offer_at = 0;
+    std::uint32_t offer_id = 0;
+    std::map<std::string, msgs::FireBid> bids;  ///< by robot
+  };
   struct Tracked {
     StationRobot spec;
     std::unique_ptr<MissionClient> client;
@@ -85,6 +127,8 @@ class Station {
   };
   void supervise();
   void relay();
+  void retask();
+  void award(std::size_t incident);
   void sendGoal(Tracked& t);
   void launch(Tracked& t);
   bool takeoffZoneFree(const Tracked& candidate) const;
@@ -99,6 +143,8 @@ class Station {
   std::vector<Tracked> robots_;  ///< in launch order
   std::map<std::string, msgs::RobotState> states_;
   std::map<std::pair<std::string, std::uint32_t>, msgs::FireDetection> fires_;
+  std::vector<Incident> incidents_;
+  std::uint32_t next_offer_id_ = 0;
   std::size_t next_launch_ = 0;
   double previous_launch_s_ = 0;
   bool started_ = false;

@@ -57,6 +57,12 @@ class ThermalFireView {
   /// (the attack distance); nothing when the robot cannot reach it with water from here.
   virtual std::optional<LockOnZone> lockOnZone(const std::string& camera, const Eigen::Vector3d& target_map) const = 0;
 
+  /// The target fire's position in the map as the camera's latest frame shows it: its blob's ray,
+  /// from the camera's pose and attitude at that frame, out to the target's range. A servo on this
+  /// rather than on the pixel keeps the UAV's own lean (it tilts to accelerate) out of the loop.
+  /// Nothing without a fresh frame showing it (and from views that cannot place a frame).
+  virtual std::optional<Eigen::Vector3d> fireSeenInMap(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
+
   // Pan & tilt units (the camera rides on the unit with the hose).
   /// The joints (pan, tilt) that put the jet on the fire at `target_map`, from its blob's
   /// direction in the camera's latest frame at the joints of that frame and the range to the
@@ -126,9 +132,13 @@ struct UavServoParams {
   double eject_s = 40;
   double lost_s = 3.0;              ///< the fire out of view this long while pumping: ABORTED
   int lock_frames = 3;
+  double standoff_gain_1_s = 0.8;   ///< facade: body x speed per metre off the attack distance
+  double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
   void visit(ParamVisitor& v) {
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
+    v.value("standoff_gain_1_s", standoff_gain_1_s, "facade: body x speed per metre off the attack distance [1/s]", positive<double>());
+    v.value("min_standoff_m", min_standoff_m, "facade: closest attack distance held [m]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
     v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
     v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
@@ -162,8 +172,16 @@ struct UavIndoorParams {
 
 struct BlanketParams {
   double gain_m_s_per_px = 0.01;
-  double max_speed_m_s = 0.6;
+  double max_speed_m_s = 1.0;       ///< above the 0.3 x gust the autopilot lets through
+
   double centre_tolerance_px = 12;
+  /// With a view that places the fire in the map (ThermalFireView::fireSeenInMap) the servo runs
+  /// on the horizontal offset in metres: the pixel moves as the UAV leans, and a pixel servo
+  /// chases its own tilt.
+  double position_gain_1_s = 0.8;
+  double centre_tolerance_m = 0.25;
+  double lost_centring_s = 10.0;    ///< out of view this long while centring (over the estimate): ABORTED
+  double lost_descending_s = 3.0;   ///< out of view this long while descending: ABORTED
   double release_height_m = 2.0;    ///< above the fire
   double pass_speed_m_s = 0.5;
   double climb_speed_m_s = 1.5;
@@ -174,6 +192,10 @@ struct BlanketParams {
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("centre_tolerance_px", centre_tolerance_px, "centred over the fire within [px]", positive<double>());
+    v.value("position_gain_1_s", position_gain_1_s, "body speed per metre of horizontal offset, with the fire placed in the map [1/s]", positive<double>());
+    v.value("centre_tolerance_m", centre_tolerance_m, "centred over the fire within, with the fire placed in the map [m]", positive<double>());
+    v.value("lost_centring_s", lost_centring_s, "fire out of view this long while centring aborts [s]", positive<double>());
+    v.value("lost_descending_s", lost_descending_s, "fire out of view this long while descending aborts [s]", positive<double>());
     v.value("release_height_m", release_height_m, "height above the fire to release from [m]", positive<double>());
     v.value("pass_speed_m_s", pass_speed_m_s, "speed backing off and passing over the fire [m/s]", positive<double>());
     v.value("climb_speed_m_s", climb_speed_m_s, "climb speed after the drop [m/s]", positive<double>());
@@ -243,6 +265,8 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   Time phase_start_, last_seen_;
   int locked_ = 0;
   double water_start_ = 0;
+  double standoff_m_ = 2.5;
+  double standoffHold() const;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
 };
 

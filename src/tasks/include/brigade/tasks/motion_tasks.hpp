@@ -1,15 +1,20 @@
 #pragma once
 // The motion tasks: TakeOff, Land, GoToGoal and FollowPath on a Platform, with the global
-// planner on the prior map and the trackers of the control module (the UAV tracker, or pure
-// pursuit for the UGV).
+// planner on the prior map, the local planner on the rolling map of the latest LIDAR scans
+// (DESIGN.md section 3: re-planned at every scan, towards a look-ahead on the global path) and the
+// trackers of the control module (the UAV tracker, or pure pursuit for the UGV).
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
+#include "brigade/comm/compute_stage.hpp"
 #include "brigade/control/pure_pursuit.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/control/uav_tracker.hpp"
 #include "brigade/planning/global_planner.hpp"
+#include "brigade/planning/local_planner.hpp"
 #include "brigade/tasks/platform.hpp"
 #include "brigade/tasks/task_server.hpp"
 #include "brigade/tasks/task_types.hpp"
@@ -21,12 +26,42 @@ struct MotionTaskParams {
   double takeoff_timeout_s = 30;     ///< ABORTED when the height is not reached in time
   double land_timeout_s = 60;
   double stall_timeout_s = 20;       ///< GoToGoal ABORTED when no progress (0.2 m) for this long
+  /// A goal inside inflated space (an attack point close to a facade) moves to the nearest free
+  /// cell within this distance instead of being flown into; farther: refused.
+  double goal_free_radius_m = 3.0;
   void visit(ParamVisitor& v) {
     v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
     v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
     v.value("land_timeout_s", land_timeout_s, "Land aborts after [s]", positive<double>());
     v.value("stall_timeout_s", stall_timeout_s, "GoToGoal aborts without 0.2 m of progress for [s]", positive<double>());
+    v.value("goal_free_radius_m", goal_free_radius_m, "how far a goal inside inflated space may move to free space [m]", {.min = 0.0, .max = 20.0});
   }
+};
+
+/// GoToGoal's local planning: how often, what it costs on the onboard computer, and the rolling
+/// grid (planning::LocalPlannerParams; `planar` is set from the robot kind).
+struct LocalPlanningParams {
+  bool enabled = true;
+  double rate_hz = 10.0;  ///< re-plans per second at most (the LIDAR's 10 Hz: one per sweep)
+  /// Consecutive local failures (the window's goal or the robot boxed in) before a global re-plan.
+  int failures_before_global_replan = 2;
+  planning::LocalPlannerParams planner;
+  comm::ComputeLatency compute{.mean_ms = 30.0, .jitter_ms = 8.0, .min_ms = 10.0};  ///< one re-plan onboard
+  Eigen::Vector3d scan_offset_m{0.4, 0.0, 0.35};  ///< UGV: its planar LIDAR (SIAR's Hokuyo) on base_link [m]
+  void visit(ParamVisitor& v) {
+    v.value("enabled", enabled, "re-plan locally on the latest scans (else track the global path)");
+    v.value("rate_hz", rate_hz, "local re-plans per second at most [Hz]", {.min = 0.1, .max = 50.0});
+    v.value("failures_before_global_replan", failures_before_global_replan, "local failures in a row before a global re-plan", {.min = 1, .max = 100});
+    v.group("planner", planner, "the rolling grid and its Lazy Theta*");
+    v.group("compute", compute, "onboard time of one local re-plan");
+    v.value("scan_offset_m", scan_offset_m, "UGV: the planar LIDAR's position on base_link [m]");
+  }
+};
+
+/// What the local planning did (for the trial's statistics and the tests).
+struct LocalPlanningStatistics {
+  std::uint64_t plans = 0, found = 0, failed = 0, global_replans = 0, blocked_global_paths = 0;
+  double wall_ms = 0;  ///< measured wall time in the local planner (not simulated)
 };
 
 class TakeOffTask final : public Task<TakeOffGoal, TakeOffFeedback, TakeOffResult> {
@@ -65,22 +100,54 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
   /// `planner` plans on the prior map (3D for UAVs, the floor slice for the UGV).
   GoToGoalTask(Platform& platform, planning::GlobalPlanner& planner, control::UavTrackerParams uav = {}, control::PurePursuitParams ugv = {},
                MotionTaskParams params = {});
+  /// Re-plan on `local`'s rolling grid (fed with the scans by the robot) at `params.rate_hz`
+  /// while a goal runs; each re-plan is charged through `compute` and its path tracked when the
+  /// onboard computer would have finished it. Both must outlive the task. Without this: the
+  /// global path alone.
+  void useLocalPlanner(planning::LocalPlanner& local, comm::ComputeStage& compute, LocalPlanningParams params);
   std::string check(const GoToGoalGoal& goal) override;
   void start(const GoToGoalGoal& goal, Time now) override;
   TaskStep step(Time now, GoToGoalFeedback& feedback, GoToGoalResult& result) override;
   void stop(GoToGoalResult& result) override;
+  const LocalPlanningStatistics& localStatistics() const { return local_stats_; }
+  /// The goal the task goes to: the request's, or the free point it was moved to.
+  const Eigen::Vector3d& goal() const { return target_; }
+  /// The path the tracker follows now (local path, then the rest of the global one).
+  const std::vector<Eigen::Vector3d>& trackedPath() const { return tracked_; }
 
  private:
+  /// Results of local re-plans, shared with the compute stage's callbacks (which may outlive a
+  /// goal: a result for an older goal is dropped).
+  struct LocalState {
+    std::uint64_t generation = 0;
+    bool in_flight = false;
+    std::optional<planning::LocalPlan> ready;
+  };
+  void track(std::vector<Eigen::Vector3d> path);
+  void stepLocal(Time now, const Eigen::Vector3d& p);
+  void applyLocal(const planning::LocalPlan& plan, const Eigen::Vector3d& p);
+
   Platform& platform_;
   planning::GlobalPlanner& planner_;
   control::UavTracker uav_;
   control::PurePursuit ugv_;
   MotionTaskParams params_;
   planning::PlannedPath planned_;  ///< from check(), used by start()
+  Eigen::Vector3d checked_target_ = Eigen::Vector3d::Zero();  ///< check()'s goal after moving it to free space
+  bool checked_moved_ = false;
   GoToGoalGoal goal_;
-  Time last_step_, last_progress_;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  bool target_moved_ = false;
+  std::vector<Eigen::Vector3d> global_path_, tracked_;
+  Time last_step_, last_progress_, next_local_;
   double best_remaining_ = 0, travelled_ = 0;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
+  planning::LocalPlanner* local_ = nullptr;
+  comm::ComputeStage* compute_ = nullptr;
+  LocalPlanningParams local_params_;
+  std::shared_ptr<LocalState> local_state_ = std::make_shared<LocalState>();
+  int local_failures_ = 0;
+  LocalPlanningStatistics local_stats_;
 };
 
 /// An exploration path: each waypoint in turn with GoToGoal's planning and tracking; ABORTED

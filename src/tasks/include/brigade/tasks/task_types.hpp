@@ -41,6 +41,8 @@ struct GoToGoalGoal {
 struct GoToGoalFeedback {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double remaining_m = 0;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  ///< the goal gone to: the waypoint, or the free point it moved to
+  bool goal_moved = false;                         ///< the waypoint was inside inflated space
 };
 struct GoToGoalResult {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();

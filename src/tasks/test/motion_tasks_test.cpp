@@ -1,0 +1,178 @@
+// GoToGoal with the local planner and collision-free goals: an obstacle the prior map lacks on
+// the straight global path is gone around on the rolling grid of the scans; a goal inside
+// inflated space is moved to the nearest free point (and says so) instead of being flown into;
+// the UAV tracker follows a path's corner instead of cutting it.
+#include <gtest/gtest.h>
+
+#include "brigade/comm/in_process_network.hpp"
+#include "brigade/map/nav_grid.hpp"
+#include "brigade/tasks/motion_tasks.hpp"
+
+namespace brigade::tasks {
+namespace {
+
+using std::chrono::milliseconds;
+
+/// A UAV that moves exactly as commanded (map-frame velocity), airborne and localized.
+struct FlyingRobot : Platform {
+  PlatformState s;
+  msgs::VelocityCommand last;
+  FlyingRobot(const Eigen::Vector3d& at) {
+    s.localized = s.airborne = true;
+    s.pose.translation() = at;
+  }
+  bool isUav() const override { return true; }
+  PlatformState state() const override { return s; }
+  void sendVelocity(const msgs::VelocityCommand& c) override { last = c; }
+  void sendFlightMode(msgs::FlightModeCommand::Action) override {}
+  void advance(double dt, Time now) {
+    s.pose.translation() += last.linear * dt;
+    s.stamp = now;
+  }
+};
+
+/// An empty 3D prior (24 x 12 x 6 m at 0.2 m), or one with a wall at x = 12 (all heights),
+/// `wall_y` wide from y = 0.
+map::NavGrid airspace(double inflation_m, double wall_y = 0.0) {
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(0, 0, 0);
+  g.resolution = 0.2;
+  g.size = Eigen::Vector3i(120, 60, 30);
+  std::vector<std::uint8_t> occupied(g.cellCount(), 0);
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < static_cast<int>(wall_y / 0.2); ++y) occupied[g.indexOf(Eigen::Vector3i(60, y, z))] = 1;
+  return map::NavGrid(g, occupied, map::NavGridParams{.inflation_m = inflation_m, .unknown_is_obstacle = false});
+}
+
+/// LIDAR returns from the faces of a box, in the world frame (the sensor at the origin).
+msgs::PointCloud boxFaces(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  msgs::PointCloud c;
+  for (float x = lo.x(); x <= hi.x() + 1e-4f; x += 0.1f)
+    for (float y = lo.y(); y <= hi.y() + 1e-4f; y += 0.1f)
+      for (float z = lo.z(); z <= hi.z() + 1e-4f; z += 0.1f) c.points.emplace_back(x, y, z);
+  return c;
+}
+
+TEST(GoToGoalLocal, GoesAroundAnObstacleThePriorMapLacks) {
+  const map::NavGrid prior = airspace(0.6);  // nothing in the way on the prior map
+  planning::GlobalPlanner planner(prior, {});
+  comm::InProcessNetwork net{1};
+  comm::Bus bus{net, "uav1"};
+  LocalPlanningParams lp;
+  lp.planner.inflation_m = 0.6;
+  planning::LocalPlanner local(lp.planner, nullptr);
+  comm::ComputeStage compute(bus, lp.compute, RandomStream(7));
+  // A 1 x 3 x 6 m block (a parked vehicle, a new container) across the straight line y = 6.
+  const Eigen::Vector3f lo(11.0f, 4.5f, 0.0f), hi(12.0f, 7.5f, 6.0f);
+  const msgs::PointCloud cloud = boxFaces(lo, hi);
+  FlyingRobot robot({3, 6, 3});
+  GoToGoalTask task(robot, planner);
+  task.useLocalPlanner(local, compute, lp);
+  GoToGoalGoal goal;
+  goal.waypoint = Eigen::Vector3d(21, 6, 3);
+  ASSERT_EQ(task.check(goal), "");
+  task.start(goal, net.now());
+  TaskStep s = TaskStep::Running;
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  double closest = 1e9;
+  for (int i = 0; i < 1200 && s == TaskStep::Running; ++i) {
+    if (i % 2 == 0) local.addCloud(cloud, Pose3::Identity());  // a sweep every 0.1 s
+    net.runFor(milliseconds(50));
+    robot.advance(0.05, net.now());
+    s = task.step(net.now(), f, r);
+    // Distance from the robot to the block.
+    const Eigen::Vector3d q = robot.s.pose.translation();
+    const Eigen::Vector3d in = q.cwiseMax(lo.cast<double>()).cwiseMin(hi.cast<double>());
+    closest = std::min(closest, (q - in).norm());
+  }
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_LT((robot.s.pose.translation() - goal.waypoint).norm(), 0.5);
+  // The local grid's 0.6 m margin less a cell diagonal and the tracker's corner allowance.
+  EXPECT_GT(closest, 0.3);
+  EXPECT_GT(task.localStatistics().found, 10u);
+  EXPECT_GT(task.localStatistics().blocked_global_paths, 0u);
+}
+
+TEST(GoToGoalLocal, WithoutTheLocalPlannerTheSameFlightHitsTheBlock) {
+  // The control: the global path alone goes straight through the block the prior map lacks.
+  const map::NavGrid prior = airspace(0.6);
+  planning::GlobalPlanner planner(prior, {});
+  FlyingRobot robot({3, 6, 3});
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal goal;
+  goal.waypoint = Eigen::Vector3d(21, 6, 3);
+  ASSERT_EQ(task.check(goal), "");
+  Time now;
+  task.start(goal, now);
+  bool inside = false;
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  for (int i = 0; i < 1200; ++i) {
+    now += milliseconds(50);
+    robot.advance(0.05, now);
+    if (task.step(now, f, r) != TaskStep::Running) break;
+    const Eigen::Vector3d q = robot.s.pose.translation();
+    inside = inside || (q.x() > 11 && q.x() < 12 && q.y() > 4.5 && q.y() < 7.5);
+  }
+  EXPECT_TRUE(inside);
+}
+
+TEST(GoToGoalLocal, AGoalInsideInflatedSpaceMovesToTheNearestFreePoint) {
+  // A wall at x = 12 (y from 0 to 10 m); the goal 0.5 m in front of it, inside the 1.0 m margin.
+  const map::NavGrid prior = airspace(1.0, 10.0);
+  planning::GlobalPlanner planner(prior, {});
+  FlyingRobot robot({4, 5, 3});
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal goal;
+  goal.waypoint = Eigen::Vector3d(11.5, 5, 3);
+  ASSERT_EQ(task.check(goal), "");
+  Time now;
+  task.start(goal, now);
+  TaskStep s = TaskStep::Running;
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  double max_x = 0;
+  for (int i = 0; i < 1200 && s == TaskStep::Running; ++i) {
+    now += milliseconds(50);
+    robot.advance(0.05, now);
+    s = task.step(now, f, r);
+    max_x = std::max(max_x, robot.s.pose.translation().x());
+  }
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_TRUE(f.goal_moved);
+  // The nearest free cell centre: the first beyond the margin from the wall cell's centre (12.1).
+  EXPECT_NEAR(f.goal.x(), 12.1 - 1.2, 0.15);
+  EXPECT_NEAR(f.goal.y(), 5.0, 0.2);
+  EXPECT_LT(max_x, 12.1 - 1.0 + 0.1);  // it never flew into the margin
+  EXPECT_NE(r.message.find("nearest free point"), std::string::npos);
+  // A goal deep in a solid block with nothing free near enough is refused.
+  MotionTaskParams tight;
+  tight.goal_free_radius_m = 0.3;
+  GoToGoalTask strict(robot, planner, {}, {}, tight);
+  goal.waypoint = Eigen::Vector3d(11.6, 5, 3);
+  EXPECT_NE(strict.check(goal).find("no free cell within"), std::string::npos);
+}
+
+TEST(UavTracker, FollowsACornerInsteadOfCuttingIt) {
+  // An L-shaped path: 8 m east, then 8 m north. The corner's inside is where an obstacle would be.
+  control::UavTracker tracker;
+  tracker.setPath({{0, 0, 3}, {8, 0, 3}, {8, 8, 3}});
+  Pose3 pose = Pose3::Identity();
+  pose.translation() = Eigen::Vector3d(0, 0, 3);
+  Time now;
+  double worst_cut = 0;  // how far inside the corner (x < 8 and y > 0 beyond the path) it went
+  for (int i = 0; i < 600; ++i) {
+    now += milliseconds(50);
+    const auto out = tracker.compute(pose, 0.05, now);
+    if (out.status == control::TrackingStatus::GoalReached) break;
+    pose.translation() += out.command.linear * 0.05;
+    const Eigen::Vector3d q = pose.translation();
+    if (q.x() < 8 && q.y() > 0) worst_cut = std::max(worst_cut, std::min(8 - q.x(), q.y()));
+  }
+  EXPECT_NEAR((pose.translation() - Eigen::Vector3d(8, 8, 3)).norm(), 0.0, 0.35);
+  EXPECT_LT(worst_cut, 0.2);  // max_chord_deviation_m plus the ramp's lag
+}
+
+}  // namespace
+}  // namespace brigade::tasks
