@@ -140,13 +140,19 @@ msgs::FireBid FireOfferResponder::bid(const msgs::FireOffer& offer) const {
   if (taking_off_ || landing_) return refuse(taking_off_ ? "busy: taking off" : "busy: landing");
   if (s.retasked) return refuse("busy: on a re-task already");
   if (!s.ready) return refuse("not ready");
-  if (!s.mission_running) return refuse("no mission running");
+  if (uav_ && !s.mission_running) return refuse("no mission running");
   if (uav_ && !s.airborne) return refuse("on the ground");
+  // Our own report while our own mission runs: that mission may still go for it (the UGV sees
+  // a fire through a door before it drives to the inspection point that attacks it).
+  if (offer.reported_by == robot_) return refuse("reported it myself: my own mission may still go for it");
   const bool blanket = offer.kind == msgs::FireKind::Outdoor;
   if (offer.kind == msgs::FireKind::Unknown) return refuse("unknown fire kind");
   if (blanket ? s.blankets <= 0 : s.water_l < params_.min_water_l) return refuse(blanket ? "no blanket" : "no water");
   if (!uav_ && (offer.kind != msgs::FireKind::Indoor || offer.floor != params_.ugv_floor))
     return refuse(fmt::format("the UGV attacks indoor fires on floor {} only", params_.ugv_floor));
+  // A UGV's inspection round goes through doors and narrow rooms: halting it half-way for a
+  // fire its own round may reach costs more than it gains, so it takes offers once it is done.
+  if (!uav_ && s.mission_running) return refuse("busy: a UGV takes offers once its own mission is done");
   b.tree_id = treeFor(uav_, offer.kind);
   if (b.tree_id.empty() || !trees_.count(b.tree_id)) return refuse(fmt::format("no tree {} in the mission file", b.tree_id.empty() ? "for the kind" : b.tree_id));
 

@@ -252,7 +252,7 @@ void Station::retask() {
       inc.bids.clear();
       ++stats_.offers;
       bus_->publish("team/fire_offer", offer);
-      logger("station")->info("offer {}: {} fire at ({:.1f}, {:.1f}, {:.1f}) reported by {}", offer.offer_id, static_cast<int>(offer.kind),
+      logger("station")->log(inc.offers_made++ == 0 ? spdlog::level::info : spdlog::level::debug, "offer {}: {} fire at ({:.1f}, {:.1f}, {:.1f}) reported by {}", offer.offer_id, static_cast<int>(offer.kind),
                               offer.position.x(), offer.position.y(), offer.position.z(), offer.reported_by);
     } else if (inc.state == Incident::State::Offered && now - inc.offered_at >= params_.bid_window_s) {
       award(i);
@@ -282,7 +282,7 @@ void Station::award(std::size_t index) {
   if (!best) {
     inc.state = Incident::State::Watching;
     inc.next_offer_at = now + params_.reoffer_s;
-    logger("station")->info("offer {}: no bid, offered again in {:.0f} s", inc.offer_id, params_.reoffer_s);
+    logger("station")->log(inc.offers_made == 1 ? spdlog::level::info : spdlog::level::debug, "offer {}: no bid, offered again in {:.0f} s", inc.offer_id, params_.reoffer_s);
     return;
   }
   StationAward a;

@@ -116,6 +116,7 @@ class Station {
     bool claimed = false, out = false;
     double unclaimed_since = -1, offered_at = 0, next_offer_at = 0;
     std::uint32_t offer_id = 0;
+    int offers_made = 0;  ///< re-offers are logged at debug level only
     std::map<std::string, msgs::FireBid> bids;  ///< by robot
   };
   struct Tracked {
