@@ -171,6 +171,11 @@ msgs::FireBid FireOfferResponder::bid(const msgs::FireOffer& offer) const {
     facing = std::atan2(-n.y(), -n.x());
   }
   if (!uav_) attack.z() = s.position.z();
+  if (s.sector) {
+    const auto& [lo, hi] = *s.sector;
+    if ((attack.head<2>().array() < lo.array()).any() || (attack.head<2>().array() > hi.array()).any())
+      return refuse(fmt::format("the attack point ({:.1f}, {:.1f}) lies outside my sector", attack.x(), attack.y()));
+  }
   const planning::PlannedPath path = planner_->plan(s.position, attack);
   if (!path.found) return refuse("no path: " + path.failure);
   b.path_cost_m = path.length_m;

@@ -129,7 +129,7 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
   tasks_ = std::make_unique<Tasks>(bus, name_, config_, *platform_, *extinguisher_, *perception_, *planner_, map.grid, stream.child("local_planner_compute"));
   executor_ = std::make_unique<tasks::MissionExecutor>(bus, name_, tasks::MissionExecutorParams{10.0, std::move(log_dir)});
   executor_->clients().setReadinessCheck([this] { return ready(); });
-  responder_ = std::make_unique<FireOfferResponder>(bus, name_, uav, me.mission.empty() ? std::filesystem::path() : team.missionPath(me), *planner_, [this] {
+  responder_ = std::make_unique<FireOfferResponder>(bus, name_, uav, me.mission.empty() ? std::filesystem::path() : team.missionPath(me), *planner_, [this, sector = me.sector] {
     ResponderSituation s;
     const auto p = platform_->state();
     s.position = p.pose.translation();
@@ -138,6 +138,7 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
     s.mission_running = executor_->running();
     s.retasked = executor_->suspended() > 0;
     if (const auto& payload = extinguisher_->payload()) s.water_l = payload->water_litres, s.blankets = payload->blankets_held;
+    if (!sector.empty()) s.sector = std::make_pair(Eigen::Vector2d(sector.min[0], sector.min[1]), Eigen::Vector2d(sector.max[0], sector.max[1]));
     return s;
   });
 

@@ -18,6 +18,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +50,9 @@ struct ResponderSituation {
   bool retasked = false;  ///< a re-task mission runs already (its own is suspended)
   double water_l = 0;
   int blankets = 0;
+  /// The robot's sector from the team file (x, y), if it has one: the team keeps UAVs apart by
+  /// sectors, so a UAV takes only fires it can attack from inside its own.
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> sector;
 };
 
 class FireOfferResponder {
