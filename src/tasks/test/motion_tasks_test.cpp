@@ -2,6 +2,8 @@
 // the straight global path is gone around on the rolling grid of the scans; a goal inside
 // inflated space is moved to the nearest free point (and says so) instead of being flown into;
 // the UAV tracker follows a path's corner instead of cutting it.
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include "brigade/comm/in_process_network.hpp"
@@ -51,6 +53,21 @@ msgs::PointCloud boxFaces(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) 
     for (float y = lo.y(); y <= hi.y() + 1e-4f; y += 0.1f)
       for (float z = lo.z(); z <= hi.z() + 1e-4f; z += 0.1f) c.points.emplace_back(x, y, z);
   return c;
+}
+
+/// Steps `task` (started at time zero) at 20 Hz with the robot flying its commands until it ends
+/// or `steps` pass; `each` sees every position flown. Returns the last step's outcome.
+TaskStep flyUntilDone(GoToGoalTask& task, FlyingRobot& robot, int steps, GoToGoalFeedback& f, GoToGoalResult& r,
+                      const std::function<void(const Eigen::Vector3d&)>& each) {
+  Time now;
+  TaskStep s = TaskStep::Running;
+  for (int i = 0; i < steps && s == TaskStep::Running; ++i) {
+    now += milliseconds(50);
+    robot.advance(0.05, now);
+    s = task.step(now, f, r);
+    each(robot.s.pose.translation());
+  }
+  return s;
 }
 
 TEST(GoToGoalLocal, GoesAroundAnObstacleThePriorMapLacks) {
@@ -103,18 +120,12 @@ TEST(GoToGoalLocal, WithoutTheLocalPlannerTheSameFlightHitsTheBlock) {
   GoToGoalGoal goal;
   goal.waypoint = Eigen::Vector3d(21, 6, 3);
   ASSERT_EQ(task.check(goal), "");
-  Time now;
-  task.start(goal, now);
+  task.start(goal, Time{});
   bool inside = false;
   GoToGoalFeedback f;
   GoToGoalResult r;
-  for (int i = 0; i < 1200; ++i) {
-    now += milliseconds(50);
-    robot.advance(0.05, now);
-    if (task.step(now, f, r) != TaskStep::Running) break;
-    const Eigen::Vector3d q = robot.s.pose.translation();
-    inside = inside || (q.x() > 11 && q.x() < 12 && q.y() > 4.5 && q.y() < 7.5);
-  }
+  flyUntilDone(task, robot, 1200, f, r,
+               [&](const Eigen::Vector3d& q) { inside = inside || (q.x() > 11 && q.x() < 12 && q.y() > 4.5 && q.y() < 7.5); });
   EXPECT_TRUE(inside);
 }
 
@@ -127,18 +138,11 @@ TEST(GoToGoalLocal, AGoalInsideInflatedSpaceMovesToTheNearestFreePoint) {
   GoToGoalGoal goal;
   goal.waypoint = Eigen::Vector3d(11.5, 5, 3);
   ASSERT_EQ(task.check(goal), "");
-  Time now;
-  task.start(goal, now);
-  TaskStep s = TaskStep::Running;
+  task.start(goal, Time{});
   GoToGoalFeedback f;
   GoToGoalResult r;
   double max_x = 0;
-  for (int i = 0; i < 1200 && s == TaskStep::Running; ++i) {
-    now += milliseconds(50);
-    robot.advance(0.05, now);
-    s = task.step(now, f, r);
-    max_x = std::max(max_x, robot.s.pose.translation().x());
-  }
+  const TaskStep s = flyUntilDone(task, robot, 1200, f, r, [&](const Eigen::Vector3d& q) { max_x = std::max(max_x, q.x()); });
   EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
   EXPECT_TRUE(f.goal_moved);
   // The nearest free cell centre: the first beyond the margin from the wall cell's centre (12.1).
