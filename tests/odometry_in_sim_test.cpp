@@ -28,7 +28,11 @@ TEST(OdometryInSim, LoamFollowsAUavFromItsOwnTopics) {
   std::vector<msgs::Odometry> odom;
   std::size_t registered = 0;
   std::vector<std::pair<Time, Pose3>> truth;
-  auto s1 = bus.subscribe<msgs::Odometry>("m210_1/odom", [&](const msgs::Odometry& m) { odom.push_back(m); });
+  double oldest_s = 0;  // the age of a pose when it arrives: the node's latency, not a sweep more
+  auto s1 = bus.subscribe<msgs::Odometry>("m210_1/odom", [&](const msgs::Odometry& m, const comm::MessageInfo& i) {
+    odom.push_back(m);
+    oldest_s = std::max(oldest_s, toSeconds(i.received - m.header.stamp));
+  });
   auto s2 = bus.subscribe<msgs::PointCloud>("m210_1/lidar/registered", [&](const msgs::PointCloud&) { ++registered; });
   auto s3 = bus.subscribe<msgs::Odometry>("/sim/m210_1/ground_truth",
                                           [&](const msgs::Odometry& m) { truth.emplace_back(m.header.stamp, m.pose); });
@@ -40,6 +44,9 @@ TEST(OdometryInSim, LoamFollowsAUavFromItsOwnTopics) {
   ASSERT_GE(odom.size(), 245u);
   EXPECT_EQ(registered, odom.size());
   EXPECT_EQ(node.statistics().unreliable, 0u);
+  // Each pose is of its sweep's end, so it arrives the compute latency old (25 +- 5 ms, at least
+  // 10 ms), never the 0.1 s sweep more that a sweep-start pose is.
+  EXPECT_LT(oldest_s, 0.06);
   double worst = 0, worst_yaw = 0;
   std::size_t j = 0;
   for (const auto& o : odom) {

@@ -366,7 +366,9 @@ nlohmann::json runTrial(const TrialRequest& request) {
       double sum = 0;
       for (double v : ms) sum += v;
       r["loam_ms_per_scan"] = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
+      r["loam_results_dropped"] = st->odometry()->droppedResults();
     }
+    r["mcl_results_dropped"] = st->localization().droppedResults();
     timing[st->name()] = r;
   }
   nlohmann::json launches = nlohmann::json::array();

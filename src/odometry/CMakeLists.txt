@@ -9,3 +9,4 @@ brigade_module(odometry
   PRIVATE_DEPS Ceres::ceres nanoflann::nanoflann TBB::tbb)
 
 brigade_test(odometry_test SOURCES test/odometry_test.cpp test/registration_test.cpp DEPS brigade::odometry brigade::io)
+brigade_benchmark(odometry_bench SOURCES bench/odometry_bench.cpp DEPS brigade::odometry TBB::tbb)

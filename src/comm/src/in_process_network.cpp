@@ -144,7 +144,9 @@ std::optional<Time> InProcessNetwork::nextEventTime() const {
 
 bool InProcessNetwork::step() {
   if (queue_.empty()) return false;
-  Event e = queue_.top();
+  // Moved out, not copied: a job's closure can hold a whole scan (LOAM's registered cloud). The
+  // moved-from top keeps its time and order, all that pop() compares.
+  Event e = std::move(const_cast<Event&>(queue_.top()));
   queue_.pop();
   clock_.set(e.at);
   e.fire();

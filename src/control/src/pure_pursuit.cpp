@@ -5,6 +5,44 @@
 
 namespace brigade::control {
 
+namespace {
+double distanceToSegment(Eigen::Vector3d q, Eigen::Vector3d a, Eigen::Vector3d b, bool planar) {
+  if (planar) q.z() = a.z() = b.z() = 0;
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+}  // namespace
+
+Eigen::Vector3d chordLimitedLookahead(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p, const PathPosition& at, double lookahead_m,
+                                      double max_deviation_m, bool planar) {
+  // Path vertices after the closest point, with their distance along the path from it.
+  std::vector<std::pair<double, std::size_t>> ahead;
+  double along = 0;
+  Eigen::Vector3d prev = at.closest;
+  for (std::size_t i = at.segment + 1; i < path.size() && along < lookahead_m; ++i) {
+    along += (path[i] - prev).norm();
+    prev = path[i];
+    ahead.emplace_back(along, i);
+  }
+  double length = lookahead_m;
+  for (;;) {
+    const Eigen::Vector3d c = pointAlong(path, at, length);
+    double worst = 0;
+    double last_vertex = 0;  // the farthest vertex strictly before the look-ahead point
+    for (const auto& [d, i] : ahead) {
+      if (d >= length - 1e-9) break;
+      worst = std::max(worst, distanceToSegment(path[i], p, c, planar));
+      last_vertex = d;
+    }
+    if (worst <= max_deviation_m || last_vertex <= 0) return c;
+    // Shorten: a quarter of the way back towards the last vertex passed, and at least to it.
+    length = std::max(last_vertex, length - std::max(0.1, 0.25 * (length - last_vertex)));
+    if (length <= last_vertex + 1e-9) return pointAlong(path, at, last_vertex);  // the corner itself
+  }
+}
+
 void PurePursuit::setPath(std::vector<Eigen::Vector3d> path) {
   path_ = std::move(path);
   progress_ = 0;
@@ -26,7 +64,7 @@ TrackerOutput PurePursuit::compute(const Pose3& pose, Time stamp) {
   const PathPosition at = closestOnPath(path_, p, progress_, true);
   progress_ = at.segment;
   out.cross_track_m = at.distance_m;
-  out.target = pointAlong(path_, at, params_.lookahead_m);
+  out.target = chordLimitedLookahead(path_, p, at, params_.lookahead_m, params_.max_chord_deviation_m, true);
   // The look-ahead point in the robot frame; its bearing is the heading change.
   const Eigen::Vector3d local = pose.inverse() * out.target;
   const double heading_change = std::atan2(local.y(), local.x());

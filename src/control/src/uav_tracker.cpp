@@ -6,15 +6,6 @@
 
 namespace brigade::control {
 
-namespace {
-double distanceToSegment(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
-}
-}  // namespace
-
 void UavTracker::setPath(std::vector<Eigen::Vector3d> path, std::optional<double> heading, bool hold_heading) {
   hold_heading_ = hold_heading;
   path_ = std::move(path);
@@ -23,30 +14,7 @@ void UavTracker::setPath(std::vector<Eigen::Vector3d> path, std::optional<double
 }
 
 Eigen::Vector3d UavTracker::carrot(const Eigen::Vector3d& p, const PathPosition& at) const {
-  // Path vertices after the closest point, with their distance along the path from it.
-  std::vector<std::pair<double, std::size_t>> ahead;
-  double along = 0;
-  Eigen::Vector3d prev = at.closest;
-  for (std::size_t i = at.segment + 1; i < path_.size() && along < params_.lookahead_m; ++i) {
-    along += (path_[i] - prev).norm();
-    prev = path_[i];
-    ahead.emplace_back(along, i);
-  }
-  double length = params_.lookahead_m;
-  for (;;) {
-    const Eigen::Vector3d c = pointAlong(path_, at, length);
-    double worst = 0;
-    double last_vertex = 0;  // the farthest vertex strictly before the carrot
-    for (const auto& [d, i] : ahead) {
-      if (d >= length - 1e-9) break;
-      worst = std::max(worst, distanceToSegment(path_[i], p, c));
-      last_vertex = d;
-    }
-    if (worst <= params_.max_chord_deviation_m || last_vertex <= 0) return c;
-    // Shorten: a quarter of the way back towards the last vertex passed, and at least to it.
-    length = std::max(last_vertex, length - std::max(0.1, 0.25 * (length - last_vertex)));
-    if (length <= last_vertex + 1e-9) return pointAlong(path_, at, last_vertex);  // the corner itself
-  }
+  return chordLimitedLookahead(path_, p, at, params_.lookahead_m, params_.max_chord_deviation_m);
 }
 
 double UavTracker::profileSpeed(const PathPosition& at) const {
@@ -97,17 +65,23 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
     out.target = carrot(p, at);
     // Proportional control towards the carrot, saturated per axis (horizontal and vertical
     // limits, and the trapezoid's ramp down before corners and the goal: v^2 <= v_c^2 + 2 a d)
-    // by one common factor, so that the command keeps pointing at the carrot.
-    const Eigen::Vector3d error = out.target - p;
+    // by one common factor, so that each part keeps its direction. The error splits at the closest point: along the path (closest -> carrot) it is limited
+    // by the speed limit and the profile; back onto the path (robot -> closest) only by the
+    // axis limits, so that a slow sweep or a corner does not leave a gust unopposed.
     const double profile = std::min(profileSpeed(at), std::sqrt(2.0 * params_.max_acceleration_m_s2 * std::max(0.0, to_goal - 0.5 * params_.goal_tolerance_m)));
     const double horizontal_limit = speed_limit_ ? std::min(*speed_limit_, params_.max_horizontal_m_s) : params_.max_horizontal_m_s;
-    desired = params_.gain_1_s * error;
-    double scale = 1.0;
-    for (int i = 0; i < 3; ++i) {
-      const double limit = std::min(i < 2 ? horizontal_limit : params_.max_vertical_m_s, profile);
-      if (std::abs(desired[i]) > limit) scale = std::min(scale, limit / std::abs(desired[i]));
-    }
-    desired *= scale;
+    auto saturate = [&](Eigen::Vector3d v, double horizontal, double vertical) {
+      double scale = 1.0;
+      for (int i = 0; i < 3; ++i) {
+        const double limit = i < 2 ? horizontal : vertical;
+        if (std::abs(v[i]) > limit) scale = std::min(scale, limit / std::abs(v[i]));
+      }
+      return Eigen::Vector3d(v * scale);
+    };
+    const Eigen::Vector3d along = saturate(params_.gain_1_s * (out.target - at.closest), std::min(horizontal_limit, profile),
+                                           std::min(params_.max_vertical_m_s, profile));
+    const Eigen::Vector3d back = params_.cross_track_gain_1_s * (at.closest - p);
+    desired = saturate(along + back, params_.max_horizontal_m_s, params_.max_vertical_m_s);
   }
   // The ramp up: the command changes by at most a * dt per call (as one vector, keeping its
   // direction of change).

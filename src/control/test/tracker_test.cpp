@@ -115,6 +115,55 @@ TEST(UavTracker, FollowsA3DPathWithinItsLimitsAndStops) {
   EXPECT_NEAR((r.final_pose.translation() - Eigen::Vector3d(0, 8, 6)).norm(), 0.0, 0.3 + 1e-9);
 }
 
+TEST(UavTracker, HoldsASlowSweepNextToAWallInACrossGust) {
+  // Trial 1's west-facade sweep: 0.6 m/s along a path 2.8 m from the wall, a gust pushing towards
+  // the wall at 0.6 m/s through the velocity loop (0.3 of a 2 m/s gust, 1.3 sigma) for the whole
+  // sweep (calm for the stop), the autopilot's velocity lag 0.4 s. The M600 touches the wall 0.77 m from it, so the
+  // drift must stay well under 2 m; the gust alone is half a metre of error at the cross-track
+  // gain. (Scaling the whole command to the sweep speed left 0.6 m/s for everything: the gust won
+  // and the UAV flew into tower_west.)
+  UavTracker t;
+  t.setPath({{0, 0, 7.5}, {20, 0, 7.5}}, 0.0, true);
+  t.setSpeedLimit(0.6);
+  const double dt = 0.02, tau = 0.4;
+  const Eigen::Vector3d gust(0, 0.6, 0);  // towards the wall at y = 2.8
+  Eigen::Vector3d p(0, 0, 7.5), v = Eigen::Vector3d::Zero();
+  double worst = 0;
+  bool reached = false;
+  for (int k = 0; k < static_cast<int>(80 / dt) && !reached; ++k) {
+    const auto out = t.compute(makePose(p.x(), p.y(), p.z(), 0, 0, 0), dt, Time::fromSeconds(k * dt));
+    reached = out.status == TrackingStatus::GoalReached;
+    v += (out.command.linear - v) * (1.0 - std::exp(-dt / tau));
+    p += (v + (p.x() < 18 ? gust : Eigen::Vector3d::Zero())) * dt;  // calm for the stop (a steady push stays off by half a metre)
+    worst = std::max(worst, std::abs(p.y()));
+    if (out.status == TrackingStatus::Tracking) {
+      EXPECT_LE(std::abs(out.command.linear.x()), 0.6 + 1e-9);  // the sweep speed holds
+    }
+  }
+  EXPECT_TRUE(reached);
+  EXPECT_LT(worst, 0.7);
+  EXPECT_GT(2.8 - worst, 0.77 + 1.0);  // a metre to spare before contact
+}
+
+TEST(PurePursuit, TurnsAtTheCornerAfterADoorInsteadOfCuttingIt) {
+  // Through a door (x = 0) and a 90-degree turn 0.5 m after it: the look-ahead point is pulled back
+  // to the corner, so the robot does not swing inside the turn into the jamb.
+  PurePursuit pp;
+  pp.setPath({{-3, 0, 0}, {0.5, 0, 0}, {0.5, -4, 0}});
+  Pose3 pose = makePose(-3, 0, 0, 0, 0, 0);
+  double worst_inside = 0;  // how far it came towards the jamb's side (y < 0) before the corner (x < 0.5)
+  for (int k = 0; k < 2000; ++k) {
+    const auto out = pp.compute(pose, Time::fromSeconds(k * 0.02));
+    if (out.status == TrackingStatus::GoalReached) break;
+    const double yaw = yawOf(pose) + out.command.yaw_rate * 0.02;
+    const double vx = out.command.linear.x();
+    pose = makePose(pose.translation().x() + vx * 0.02 * std::cos(yaw), pose.translation().y() + vx * 0.02 * std::sin(yaw), 0, 0, 0, yaw);
+    if (pose.translation().x() < 0.3) worst_inside = std::max(worst_inside, -pose.translation().y());
+  }
+  EXPECT_LT(worst_inside, 0.12);
+  EXPECT_NEAR((pose.translation() - Eigen::Vector3d(0.5, -4, 0)).norm(), 0.0, 0.2 + 1e-9);
+}
+
 TEST(UavTracker, FacesTheRequestedHeadingAtTheGoal) {
   UavTrackerParams p;
   p.face_travel = false;

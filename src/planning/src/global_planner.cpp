@@ -1,5 +1,6 @@
 #include "brigade/planning/global_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -47,7 +48,17 @@ PlannedPath GlobalPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector
   const auto& geo = grid_->geometry();
   Eigen::Vector3i s, g;
   auto describe = [](const Eigen::Vector3d& p) { return fmt::format("({:.2f}, {:.2f}, {:.2f})", p.x(), p.y(), p.z()); };
-  if (!nearestFreeCell(*grid_, from, params_.snap_radius_m, s, out.start_snapped)) {
+  // A start outside the map: from the nearest point half a cell inside it, flown straight to first
+  // (the map's edge is the arena's, open air; nothing else would bring the robot back).
+  Eigen::Vector3d inside = from;
+  {
+    const Eigen::Vector3d lo = geo.origin + Eigen::Vector3d::Constant(0.5 * geo.resolution);
+    const Eigen::Vector3d hi = geo.maxCorner() - Eigen::Vector3d::Constant(0.5 * geo.resolution);
+    for (int i = 0; i < (grid_->is2D() ? 2 : 3); ++i) inside[i] = std::clamp(from[i], lo[i], hi[i]);
+    if ((inside - from).norm() > params_.return_from_outside_m) inside = from;
+  }
+  const bool outside = !(inside - from).isZero(0.0);
+  if (!nearestFreeCell(*grid_, inside, params_.snap_radius_m, s, out.start_snapped)) {
     out.failure = fmt::format("start {} is {} and no free cell lies within {} m", describe(from),
                               geo.contains(from) ? "inside an (inflated) obstacle" : "outside the map", params_.snap_radius_m);
     return out;
@@ -78,6 +89,11 @@ PlannedPath GlobalPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector
   out.start = out.points.front();
   out.goal = out.points.back();
   out.length_m = out.grid_path.length_cells * geo.resolution;
+  if (outside) {
+    out.length_m += (out.points.front() - from).norm();
+    out.points.insert(out.points.begin(), from);
+    out.start_snapped = true;
+  }
   out.min_clearance_m = pathMinClearance(out.grid_path, *grid_);
   return out;
 }

@@ -114,6 +114,37 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
       out.global_path_blocked = lineOfSight(prior_mask, a, b) || !prior_;
     }
   }
+  // The global path itself while it is clear in the window and the robot is near it: a search
+  // from the robot's cell would anchor the new path where the wind has pushed the robot, so the
+  // tracker would never see (nor take back) the drift (trial1: an M600 sweeping a facade at 0.6 m/s
+  // drifted 2 m off its path into tower_west, re-plan by re-plan).
+  if (at.distance_m <= params_.keep_global_within_m) {
+    std::vector<Eigen::Vector3d> along{at.closest};
+    double d = 0;
+    Eigen::Vector3d prev = at.closest;
+    for (std::size_t i = at.segment + 1; i < global_path.size(); ++i) {
+      d += (global_path[i] - prev).norm();
+      prev = global_path[i];
+      if (d >= ahead - 1e-9) break;
+      along.push_back(global_path[i]);
+    }
+    along.push_back(goal);
+    const CellMask inflated{grid.blockedMask().data(), geo.size};
+    bool clear = true;
+    for (std::size_t i = 0; i + 1 < along.size() && clear; ++i) {
+      const Eigen::Vector3i a = geo.cellOf(flat(along[i])), b = geo.cellOf(flat(along[i + 1]));
+      clear = geo.contains(a) && geo.contains(b) && lineOfSight(inflated, a, b);
+    }
+    if (clear) {
+      out.found = true;
+      out.follows_global = true;
+      out.local_goal = goal;
+      out.path = along;
+      if (params_.planar)
+        for (auto& q : out.path) q.z() = robot.z();
+      return out;
+    }
+  }
   LazyThetaStarParams sp = params_.search;
   sp.vertices = "centres";
   LazyThetaStar search(grid, sp);

@@ -43,6 +43,34 @@ TEST(LocalPlanner, GoesAroundABoxTheGlobalPathRunsThrough) {
   EXPECT_NEAR(plan.local_goal.x(), 5.0, 0.2);  // 5 m of look-ahead
 }
 
+TEST(LocalPlanner, KeepsTheClearGlobalPathForARobotPushedOffIt) {
+  // A gust pushed the robot 0.8 m off a clear global path: the plan is the global path's own
+  // stretch from the point closest to the robot, so the tracker sees the drift and takes it back
+  // (a search from the robot's cell would start the new path where it drifted to).
+  LocalPlannerParams p;
+  p.inflation_m = 0.4;
+  LocalPlanner local(p, nullptr);
+  const std::vector<Eigen::Vector3d> global{{0, 0, 2}, {20, 0, 2}};
+  const auto kept = local.plan({4, 0.8, 2}, global);
+  ASSERT_TRUE(kept.found) << kept.failure;
+  EXPECT_TRUE(kept.follows_global);
+  ASSERT_GE(kept.path.size(), 2u);
+  EXPECT_NEAR((kept.path.front() - Eigen::Vector3d(4, 0, 2)).norm(), 0.0, 1e-9);
+  for (const auto& q : kept.path) EXPECT_NEAR(q.y(), 0.0, 1e-9) << q.transpose();
+  EXPECT_NEAR(kept.local_goal.x(), 9.0, 0.2);
+  // Farther off than keep_global_within_m: searched from the robot.
+  const auto searched = local.plan({4, 2.5, 2}, global);
+  ASSERT_TRUE(searched.found) << searched.failure;
+  EXPECT_FALSE(searched.follows_global);
+  EXPECT_NEAR((searched.path.front() - Eigen::Vector3d(4, 2.5, 2)).norm(), 0.0, 1e-9);
+  // An obstacle on the global path in the window: searched around it, not kept.
+  local.addCloud(boxCloud({6.0f, -1.0f, 0.0f}, {7.0f, 1.0f, 4.0f}), Pose3::Identity());
+  const auto around = local.plan({4, 0.8, 2}, global);
+  ASSERT_TRUE(around.found) << around.failure;
+  EXPECT_FALSE(around.follows_global);
+  EXPECT_TRUE(around.global_path_blocked);
+}
+
 TEST(LocalPlanner, UgvUsesItsPlanarScan) {
   LocalPlannerParams p;
   p.planar = true;
@@ -129,6 +157,7 @@ TEST(GlobalPlanner, SnapsAStartInsideAnObstacleAndRefusesOneTooDeep) {
   EXPECT_NEAR(snapped.points.front().z(), 0.1, 1e-12);  // 2D paths keep the request's height
   // With no room to snap, the refusal says where and why.
   p.snap_radius_m = 0.1;
+  p.return_from_outside_m = 1.0;
   GlobalPlanner strict(grid, p);
   const auto refused = strict.plan({4.2, 1.0, 0.0}, {8.0, 1.0, 0.0});
   EXPECT_FALSE(refused.found);
@@ -137,6 +166,14 @@ TEST(GlobalPlanner, SnapsAStartInsideAnObstacleAndRefusesOneTooDeep) {
       << refused.failure;
   const auto outside = strict.plan({-3.0, 1.0, 0.0}, {8.0, 1.0, 0.0});
   EXPECT_NE(outside.failure.find("is outside the map"), std::string::npos) << outside.failure;
+  // Within return_from_outside_m (default 15 m) of the map: planned from the nearest point inside,
+  // the way back in first (a UAV a manoeuvre carried past the arena's edge is not left there).
+  const auto back = planner.plan({-3.0, 1.0, 0.0}, {8.0, 1.0, 0.0});
+  ASSERT_TRUE(back.found) << back.failure;
+  EXPECT_TRUE(back.start_snapped);
+  EXPECT_NEAR((back.points.front() - Eigen::Vector3d(-3.0, 1.0, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_GT(back.points[1].x(), 0.0);
+  EXPECT_GT(back.length_m, 11.0 - 1e-9);
   // Around the wall's end: longer than the straight line, clear of the wall.
   const auto around = planner.plan({1.0, 1.0, 0.0}, {8.0, 1.0, 0.0});
   ASSERT_TRUE(around.found);

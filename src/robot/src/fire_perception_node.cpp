@@ -154,7 +154,9 @@ std::optional<tasks::FireInImage> FirePerceptionNode::fire(const std::string& mo
   if (!frame || toSeconds(bus_->now() - frame->stamp) > kMaxFrameAgeS) return std::nullopt;
   const auto blob = perception_.blobOf(cam->name, target_map);
   if (!blob) return std::nullopt;
-  return tasks::FireInImage{blob->centroid, static_cast<std::size_t>(blob->area), frame->stamp};
+  const auto& seg = frame->segmentation;
+  const bool clipped = (blob->min_px.array() <= 0).any() || blob->max_px.x() >= seg.width - 1 || blob->max_px.y() >= seg.height - 1;
+  return tasks::FireInImage{blob->centroid, static_cast<std::size_t>(blob->area), frame->stamp, clipped};
 }
 
 std::optional<tasks::LockOnZone> FirePerceptionNode::lockOnZone(const std::string& mount, const Eigen::Vector3d& target_map) const {
@@ -166,6 +168,15 @@ std::optional<tasks::LockOnZone> FirePerceptionNode::lockOnZone(const std::strin
   auto aim = lockOnZoneFor(config_.fire, *cam, fire_body);
   if (!aim) return std::nullopt;
   return aim->zone;
+}
+
+std::optional<Eigen::Vector3d> FirePerceptionNode::jetMiss(const std::string&, const Eigen::Vector3d& target_map) const {
+  const auto pose = latestPose();
+  if (!pose) return std::nullopt;
+  const Eigen::Vector3d fire_body = yawOnly(pose->pose).inverse() * target_map;
+  const auto hit = bodyJetHit(config_.fire, fire_body);
+  if (!hit) return std::nullopt;
+  return Eigen::Vector3d(0, hit->y() - fire_body.y(), hit->z() - fire_body.z());
 }
 
 std::optional<Eigen::Vector3d> FirePerceptionNode::fireSeenInMap(const ThermalCameraConfig& cam, const Eigen::Vector3d& target_map) const {

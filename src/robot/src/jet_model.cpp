@@ -124,24 +124,32 @@ std::optional<JetAim> zoneAt(const FireOnboardConfig& config, const ThermalCamer
 
 }  // namespace
 
+std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body) {
+  const auto& nozzle = config.nozzle;
+  if (nozzle.mount != "body") return std::nullopt;
+  const Pose3 n = nozzle.pose.pose();
+  const Eigen::Vector3d dir = n.linear().col(0);
+  Eigen::Vector2d horizontal = dir.head<2>();
+  if (horizontal.norm() < 1e-6) return std::nullopt;
+  horizontal.normalize();
+  if (horizontal.x() <= 1e-6) return std::nullopt;
+  const double elevation = std::asin(std::clamp(dir.z(), -1.0, 1.0));
+  // Along the jet's horizontal direction until it is as far ahead as the fire.
+  const double s = (fire_body.x() - n.translation().x()) / horizontal.x();
+  if (s <= 0) return std::nullopt;
+  const auto h = nozzle.jet.heightAt(elevation, s);
+  if (!h) return std::nullopt;
+  return n.translation() + Eigen::Vector3d(s * horizontal.x(), s * horizontal.y(), *h);
+}
+
 std::optional<JetAim> lockOnZoneFor(const FireOnboardConfig& config, const ThermalCameraConfig& camera,
                                     const Eigen::Vector3d& fire_body, double min_half_px, bool require_in_image) {
   const auto& nozzle = config.nozzle;
   if (nozzle.mount == "body") {
-    const Pose3 n = nozzle.pose.pose();
-    const Eigen::Vector3d dir = n.linear().col(0);
-    Eigen::Vector2d horizontal = dir.head<2>();
-    if (horizontal.norm() < 1e-6) return std::nullopt;
-    horizontal.normalize();
-    if (horizontal.x() <= 1e-6) return std::nullopt;
-    const double elevation = std::asin(std::clamp(dir.z(), -1.0, 1.0));
-    // Along the jet's horizontal direction until it is as far ahead as the fire.
-    const double s = (fire_body.x() - n.translation().x()) / horizontal.x();
-    if (s <= 0) return std::nullopt;
-    const auto h = nozzle.jet.heightAt(elevation, s);
-    if (!h) return std::nullopt;
-    const Eigen::Vector3d hit = n.translation() + Eigen::Vector3d(s * horizontal.x(), s * horizontal.y(), *h);
-    return zoneAt(config, camera, camera.bodyFromOptical(config.pan_tilt), hit, s, min_half_px, require_in_image);
+    const auto hit = bodyJetHit(config, fire_body);
+    if (!hit) return std::nullopt;
+    const double s = (hit->head<2>() - nozzle.pose.pose().translation().head<2>()).norm();
+    return zoneAt(config, camera, camera.bodyFromOptical(config.pan_tilt), *hit, s, min_half_px, require_in_image);
   }
   // On the pan & tilt unit: pan towards the fire, then the flattest tilt whose jet passes it.
   const auto& unit = config.pan_tilt;

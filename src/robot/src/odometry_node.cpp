@@ -68,11 +68,25 @@ void OdometryNode::onScan(const msgs::PointCloud& scan) {
   stats_.ms_per_scan.push_back(est.total_ms);
   stats_.last = est;
 
+  // The pose at the sweep's end (as A-LOAM's odometry), from the sweep-start estimate and its
+  // velocity: every consumer takes the latest odometry as the pose now, and the sweep-start pose
+  // is a whole sweep older than that (trial1 full: the M600's blanket servo chased a pose 125 ms
+  // old, and hovered 40 s over the fire where the simulated odometry's took 11 s).
+  const double span = sweep > 0 ? sweep : 0.1;
+  Pose3 end = est.pose;
+  end.translation() += est.pose.linear() * (est.linear_velocity * span);
+  const Eigen::Vector3d turn = est.angular_velocity * span;
+  if (imu.over_sweep)  // the gyro measured the sweep's rotation; the velocity is the last sweep's
+    end.linear() = est.pose.linear() * *imu.over_sweep;
+  else if (turn.norm() > 0)
+    end.linear() = est.pose.linear() * Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix();
+  const Time end_stamp = scan.header.stamp + secondsToDuration(span);
+
   msgs::Odometry odom;
-  odom.header.stamp = scan.header.stamp;
+  odom.header.stamp = end_stamp;
   odom.header.frame_id = "map";
   odom.child_frame_id = robot_ + "/base_link";
-  odom.pose = est.pose;
+  odom.pose = end;
   odom.linear_velocity = est.linear_velocity;
   odom.angular_velocity = est.angular_velocity;
   odom.reliable = est.reliable;
@@ -81,7 +95,7 @@ void OdometryNode::onScan(const msgs::PointCloud& scan) {
   odom.covariance.diagonal() << sp * sp, sp * sp, sp * sp, sr * sr, sr * sr, sr * sr;
 
   msgs::PointCloud registered;
-  registered.header.stamp = scan.header.stamp;
+  registered.header.stamp = end_stamp;  // MCL pairs it with the odometry of the same stamp
   registered.header.frame_id = "map";
   registered.points = odometry_.registeredScan();
 

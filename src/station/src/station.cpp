@@ -13,6 +13,8 @@ void StationParams::visit(ParamVisitor& v) {
   v.value("min_uav_separation_m", min_uav_separation_m, "minimum distance between airborne UAVs [m]", positive<double>());
   v.value("release_margin_m", release_margin_m, "a hold ends this far beyond the hold distance [m]", {.min = 0.0});
   v.value("hold_margin_m", hold_margin_m, "holding starts this far beyond the minimum separation [m]", {.min = 0.0});
+  v.value("brake_release_margin_m", brake_release_margin_m, "a braked UAV moves on this far beyond the hold distance [m]", {.min = 0.0});
+  v.value("brake_earlier_uav", brake_earlier_uav, "hover the earlier UAV of a held pair while they are within the hold distance");
   v.value("takeoff_clear_height_m", takeoff_clear_height_m, "height at which a UAV out of the zone frees it [m]", positive<double>());
   v.value("relay_hz", relay_hz, "team state relay rate [Hz]", positive<double>());
   v.value("supervise_hz", supervise_hz, "launch and separation checks per second [Hz]", positive<double>());
@@ -107,6 +109,11 @@ bool Station::inTakeoffZone(const Eigen::Vector3d& p) const {
 }
 
 bool Station::takeoffZoneFree(const Tracked& candidate) const {
+  // Where the candidate takes off from: the one before it must be past the hold distance from
+  // there too, or it leaves the zone (where separation is not checked) already too close (default
+  // seed 2: the second M210 came out of the zone 2.5 m from the first, just north of it).
+  const auto own = states_.find(candidate.spec.name);
+  const double clear_of_start = params_.min_uav_separation_m + params_.hold_margin_m;
   for (const auto& o : robots_) {
     if (&o == &candidate || !o.spec.uav || !o.launched || o.done) continue;
     const auto it = states_.find(o.spec.name);
@@ -118,6 +125,7 @@ bool Station::takeoffZoneFree(const Tracked& candidate) const {
     }
     // Airborne: it holds the zone until it has left it (no zone: until it has climbed clear).
     if (hasTakeoffZone() ? inTakeoffZone(p) : p.z() < params_.takeoff_clear_height_m) return false;
+    if (own != states_.end() && (p - own->second.pose.translation()).norm() < clear_of_start) return false;
   }
   return true;
 }
@@ -163,44 +171,67 @@ void Station::supervise() {
     break;  // one launch per check
   }
 
-  // Separation: the later UAV of a pair that comes too close is held until they are apart.
+  // Separation: the later UAV of a pair that comes too close is held until they are apart (it
+  // backs away from the earlier one). The earlier one is braked (hovers) while it is within the
+  // hold distance of a UAV held for it: backing off at 0.8 m/s, the later one could not get out of
+  // the way of one flying at 2 m/s (default seed 2: an M210 on its way home flew to 1.2 m of the
+  // other one, held on its facade sweep). Released a little beyond the hold distance, it moves on
+  // in steps while the later one keeps backing off.
+  const double hold_at = params_.min_uav_separation_m + params_.hold_margin_m;
+  auto airborneApart = [&](const Tracked& a, const Tracked& b) -> std::optional<double> {
+    if (!a.spec.uav || !b.spec.uav || !fresh(a.spec.name) || !fresh(b.spec.name)) return std::nullopt;
+    const auto& sa = states_.at(a.spec.name);
+    const auto& sb = states_.at(b.spec.name);
+    if (!sa.airborne || !sb.airborne || inTakeoffZone(sa.pose.translation()) || inTakeoffZone(sb.pose.translation())) return std::nullopt;
+    return (sa.pose.translation() - sb.pose.translation()).norm();
+  };
+  std::vector<bool> was_ordered(robots_.size());
+  for (std::size_t j = 0; j < robots_.size(); ++j) was_ordered[j] = robots_[j].held_for.has_value() || robots_[j].braked_for.has_value();
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     Tracked& b = robots_[j];
     if (!b.spec.uav || !fresh(b.spec.name)) continue;
-    const auto& sb = states_.at(b.spec.name);
     std::optional<std::string> closest;
     double closest_d = 1e9;
     for (std::size_t i = 0; i < j; ++i) {
-      const Tracked& a = robots_[i];
-      if (!a.spec.uav || !fresh(a.spec.name)) continue;
-      const auto& sa = states_.at(a.spec.name);
-      if (!sa.airborne || !sb.airborne || inTakeoffZone(sa.pose.translation()) || inTakeoffZone(sb.pose.translation())) continue;
-      const double d = (sa.pose.translation() - sb.pose.translation()).norm();
-      if (d < closest_d) {
-        closest_d = d;
-        closest = a.spec.name;
+      const auto d = airborneApart(robots_[i], b);
+      if (d && *d < closest_d) {
+        closest_d = *d;
+        closest = robots_[i].spec.name;
       }
     }
-    const double hold_at = params_.min_uav_separation_m + params_.hold_margin_m;
-    msgs::HoldCommand h;
-    h.header = {bus_->now(), "station"};
-    h.robot = b.spec.name;
     if (!b.held_for && closest && closest_d < hold_at) {
       b.held_for = closest;
-      h.hold = true;
-      h.keep_clear_of = *closest;
       ++stats_.holds;
-      bus_->publish(b.spec.name + "/hold", h);
       logger("station")->info("{}: held ({:.1f} m from {})", b.spec.name, closest_d, *closest);
     } else if (b.held_for && (!closest || closest_d > hold_at + params_.release_margin_m)) {
       b.held_for.reset();
-      h.hold = false;
-      bus_->publish(b.spec.name + "/hold", h);
-    } else if (b.held_for) {
-      h.hold = true;  // repeated: a lost order must not leave a UAV free
-      h.keep_clear_of = *b.held_for;
-      bus_->publish(b.spec.name + "/hold", h);
     }
+  }
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    Tracked& a = robots_[i];
+    if (!a.spec.uav || a.held_for || !params_.brake_earlier_uav) {
+      a.braked_for.reset();
+      continue;
+    }
+    std::optional<std::string> by;
+    for (std::size_t j = i + 1; j < robots_.size() && !by; ++j) {
+      if (robots_[j].held_for != a.spec.name) continue;
+      const auto d = airborneApart(a, robots_[j]);
+      const double release = a.braked_for == robots_[j].spec.name ? hold_at + params_.brake_release_margin_m : hold_at;
+      if (d && *d < release) by = robots_[j].spec.name;
+    }
+    if (by && !a.braked_for) logger("station")->info("{}: braked (near {}, held for it)", a.spec.name, *by);
+    a.braked_for = by;
+  }
+  for (std::size_t j = 0; j < robots_.size(); ++j) {
+    Tracked& b = robots_[j];
+    if (!b.held_for && !b.braked_for && !was_ordered[j]) continue;
+    msgs::HoldCommand h;
+    h.header = {bus_->now(), "station"};
+    h.robot = b.spec.name;
+    h.hold = b.held_for || b.braked_for;  // repeated while it lasts: a lost order must not leave a UAV free
+    if (b.held_for) h.keep_clear_of = *b.held_for;  // braked: no one to back away from, it hovers
+    bus_->publish(b.spec.name + "/hold", h);
   }
   if (params_.retask) retask();
 }

@@ -106,6 +106,24 @@ TEST_F(StationTest, LaunchesInOrderWithDelaysAndOneUavInTheTakeoffZoneAtATime) {
   EXPECT_EQ(station.statistics().launches[2].robot, "m210_1");
 }
 
+TEST_F(StationTest, TheNextUavWaitsUntilTheLastOneIsPastTheHoldDistanceFromItsStart) {
+  // Out of the zone but 3.6 m from the next UAV's start (just north of the zone, where the first
+  // one climbs): separation is not checked inside the zone, so a launch now would leave the zone
+  // already closer than the minimum. It waits until the first is past min + hold margin (5 m).
+  FakeRobot a(net, "m600", {-4, -12, 0}), b(net, "m210_1", {-1, -12, 0});
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
+  station.start();
+  net.runFor(milliseconds(3000));
+  ASSERT_TRUE(a.go_at);
+  a.state.airborne = true;
+  a.state.pose.translation() = Eigen::Vector3d(-1, -9, 2);
+  net.runFor(milliseconds(5000));
+  EXPECT_FALSE(b.go_at) << "3.6 m from its start";
+  a.state.pose.translation() = Eigen::Vector3d(-1, -6, 4);  // 7.2 m
+  net.runFor(milliseconds(3000));
+  EXPECT_TRUE(b.go_at);
+}
+
 TEST_F(StationTest, ARobotThatIsNotReadyIsNotLaunchedAndHoldsUpTheOrder) {
   FakeRobot a(net, "m600", {-4, -12, 0}), u(net, "siar", {-7, -8, 0});
   a.state.ready = false;
@@ -120,7 +138,7 @@ TEST_F(StationTest, ARobotThatIsNotReadyIsNotLaunchedAndHoldsUpTheOrder) {
   EXPECT_TRUE(u.go_at);
 }
 
-TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseAndReleasesIt) {
+TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseBrakesTheEarlierOneAndReleasesThem) {
   FakeRobot a(net, "m600", {10, 0, 5}), b(net, "m210_1", {20, 0, 5});
   a.state.airborne = b.state.airborne = true;
   Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
@@ -130,13 +148,22 @@ TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseAndReleasesIt) {
   EXPECT_TRUE(b.holds.empty());
   b.state.pose.translation() = Eigen::Vector3d(14, 0, 5);  // 4 m: inside min + hold margin (5 m)
   net.runFor(milliseconds(2000));
-  EXPECT_TRUE(a.holds.empty()) << "the earlier UAV keeps going";
   ASSERT_FALSE(b.holds.empty());
   EXPECT_TRUE(b.holds.back().hold);
-  EXPECT_EQ(b.holds.back().keep_clear_of, "m600");
+  EXPECT_EQ(b.holds.back().keep_clear_of, "m600");  // it backs away from the earlier one
+  // The earlier one hovers meanwhile (braked: no one to back away from): the later one backs off
+  // slower than it flies.
+  ASSERT_FALSE(a.holds.empty());
+  EXPECT_TRUE(a.holds.back().hold);
+  EXPECT_EQ(a.holds.back().keep_clear_of, "");
+  b.state.pose.translation() = Eigen::Vector3d(15.6, 0, 5);  // 5.6 m: past hold + brake release (5.5 m)
+  net.runFor(milliseconds(2000));
+  EXPECT_FALSE(a.holds.back().hold) << "the earlier one moves on";
+  EXPECT_TRUE(b.holds.back().hold) << "the later one waits for hold + release margin (6.5 m)";
   b.state.pose.translation() = Eigen::Vector3d(18, 0, 5);  // 8 m: beyond hold + release margin
   net.runFor(milliseconds(2000));
   EXPECT_FALSE(b.holds.back().hold);
+  EXPECT_FALSE(a.holds.back().hold);
 }
 
 TEST_F(StationTest, RelaysTheTeamAndTheFiresReported) {

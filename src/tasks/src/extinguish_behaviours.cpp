@@ -13,6 +13,15 @@ namespace {
 double clampAbs(double v, double limit) { return std::clamp(v, -limit, limit); }
 }  // namespace
 
+Eigen::Vector3d PiServo::operator()(const Eigen::Vector3d& error, double dt) {
+  Eigen::Vector3d out;
+  for (int k = 0; k < 3; ++k) {
+    if (ki > 0) integral[k] = clampAbs(integral[k] + error[k] * std::clamp(dt, 0.0, 0.5), limit / ki);
+    out[k] = clampAbs(kp * error[k] + ki * integral[k], limit);
+  }
+  return out;
+}
+
 Eigen::Vector3d squareManoeuvre(double elapsed_s, double speed, double leg_s, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   // Half a leg first so the square is centred on the starting point: +a/2, +b, -a, -b, +a/2.
   const double t = std::fmod(elapsed_s, 4 * leg_s);
@@ -189,13 +198,18 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   target_ = goal.fire_position;
   ext_.pump(false);
   // The attack distance the approach left us at, held while the servo works across the wall.
-  standoff_m_ = std::max(facade_.min_standoff_m, (yawOnly(platform_.state().pose).inverse() * target_).x());
+  standoff_m_ = std::clamp((yawOnly(platform_.state().pose).inverse() * target_).x(), facade_.min_standoff_m,
+                           std::max(facade_.min_standoff_m, facade_.max_standoff_m));
+  servo_ = PiServo{facade_.gain_m_s_per_px, facade_.gain_m_s_per_px * facade_.integral_1_s, facade_.max_speed_m_s};
+  metric_servo_ = PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s};
+  last_step_ = last_in_reach_ = now;
+  seen_from_.reset();
 }
 
 double UavWaterBehaviour::standoffHold() const {
   // Gusts push the UAV towards the wall too: the body x servo keeps the attack distance.
   const double ahead = (yawOnly(platform_.state().pose).inverse() * target_).x();
-  return clampAbs(facade_.standoff_gain_1_s * (ahead - standoff_m_), facade_.max_speed_m_s);
+  return clampAbs(facade_.standoff_gain_1_s * (ahead - standoff_m_), facade_.standoff_max_speed_m_s);
 }
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
@@ -210,7 +224,13 @@ void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_r
 TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
   const auto fire = view_.fire("front", target_);
   feedback.fire_in_view = fire.has_value();
+  // The target follows the fire as it is seen, so its blob is still the one asked for when the
+  // goal's estimate was off by more than the blob gate.
+  if (fire && !fire->clipped)
+    if (const auto seen = view_.fireSeenInMap("front", target_)) target_ = *seen;
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
+  const double dt = toSeconds(now - last_step_);
+  last_step_ = now;
   const int lock_frames = is_indoor_ ? indoor_.lock_frames : facade_.lock_frames;
   const char* name = is_indoor_ ? "uav_indoor_water" : "uav_facade_water";
   if (phase_ == Phase::Confirm) {
@@ -239,8 +259,39 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     command(now, Eigen::Vector3d::Zero(), 0);
     return TaskStep::Succeeded;
   }
+  // Facade, with the jet's miss from the view: the servo runs in metres on it, at the pose's rate,
+  // and holds on the target while a gust takes the fire out of view; the pump runs with the miss
+  // under pump_tolerance_m and the fire in view.
+  if (const auto miss = is_indoor_ ? std::nullopt : view_.jetMiss("front", target_)) {
+    if (fire) last_seen_ = now;
+    last_in_reach_ = now;
+    const Eigen::Vector3d v = metric_servo_(-*miss, dt);
+    command(now, Eigen::Vector3d(standoffHold(), v.y(), v.z()), 0);
+    const bool on = fire && miss->norm() < facade_.pump_tolerance_m;
+    locked_ = on ? locked_ + 1 : 0;
+    if (phase_ == Phase::Centre && locked_ >= lock_frames) {
+      phase_ = Phase::Eject;
+      phase_start_ = now;
+    }
+    ext_.pump(phase_ == Phase::Eject && on);
+    if (!fire && toSeconds(now - last_seen_) > facade_.lost_s) {
+      ext_.pump(false);
+      result.message = std::string(name) + ": the fire left the image";
+      return TaskStep::Aborted;
+    }
+    return TaskStep::Running;
+  }
   if (!fire) {
-    command(now, Eigen::Vector3d::Zero(), 0);
+    // Out of view (a gust): back to where the UAV last saw it; a zero velocity would let the gust
+    // carry it on.
+    Eigen::Vector3d back = Eigen::Vector3d::Zero();
+    if (seen_from_) {
+      const Pose3 level = yawOnly(platform_.state().pose);
+      const double k = facade_.standoff_gain_1_s, limit = is_indoor_ ? indoor_.max_climb_m_s : facade_.max_speed_m_s;
+      const Eigen::Vector3d off = level.linear().transpose() * (*seen_from_ - level.translation());
+      back = Eigen::Vector3d(is_indoor_ ? clampAbs(k * off.x(), limit) : standoffHold(), clampAbs(k * off.y(), limit), clampAbs(k * off.z(), limit));
+    }
+    command(now, back, 0);
     ext_.pump(false);
     locked_ = 0;
     if (toSeconds(now - last_seen_) > (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) {
@@ -250,13 +301,18 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     return TaskStep::Running;
   }
   last_seen_ = now;
+  seen_from_ = platform_.state().pose.translation();
   const auto zone = view_.lockOnZone("front", target_);
   if (!zone) {
+    // Pushed out of the jet's reach (a gust): the attack-distance hold brings it back for a while.
     ext_.pump(false);
-    command(now, Eigen::Vector3d::Zero(), 0);
+    locked_ = 0;
+    command(now, Eigen::Vector3d(is_indoor_ ? 0.0 : standoffHold(), 0, 0), 0);
+    if (toSeconds(now - last_in_reach_) <= (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) return TaskStep::Running;
     result.message = std::string(name) + ": the fire is out of the jet's reach from here";
     return TaskStep::Aborted;
   }
+  last_in_reach_ = now;
   const Eigen::Vector2d e = zone->center - fire->pixel;
   if (is_indoor_) {
     // Yaw centres it across; the height (z) puts it where the jet drops to at this distance.
@@ -264,15 +320,17 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
             clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
   } else {
     // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
-    command(now, Eigen::Vector3d(standoffHold(), clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
+    const Eigen::Vector3d v = servo_(Eigen::Vector3d(0, e.x(), e.y()), dt);
+    command(now, Eigen::Vector3d(standoffHold(), v.y(), v.z()), 0);
   }
   locked_ = zone->contains(fire->pixel) ? locked_ + 1 : 0;
   if (phase_ == Phase::Centre && locked_ >= lock_frames) {
     phase_ = Phase::Eject;
     phase_start_ = now;
   }
-  // While ejecting the pump runs only with the fire in the zone.
-  ext_.pump(phase_ == Phase::Eject && locked_ >= lock_frames);
+  // While ejecting the pump runs whenever the fire is in the zone: gusts rarely leave it there
+  // for lock_frames frames in a row again.
+  ext_.pump(phase_ == Phase::Eject && locked_ >= 1);
   return TaskStep::Running;
 }
 
@@ -292,9 +350,14 @@ std::string UavBlanketBehaviour::check(const FireExtinguishGoal&) {
 
 void UavBlanketBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   goal_ = goal;
+  target_ = goal.fire_position;
   phase_ = Phase::Confirm;
   phase_start_ = last_seen_ = now;
   seen_during_pass_ = false;
+  passes_ = 1;
+  placing_ = false;
+  servo_ = PiServo{p_.position_gain_1_s, p_.position_gain_1_s * p_.integral_1_s, p_.max_speed_m_s};
+  last_step_ = now;
 }
 
 void UavBlanketBehaviour::command(Time now, const Eigen::Vector3d& v) {
@@ -306,7 +369,7 @@ void UavBlanketBehaviour::command(Time now, const Eigen::Vector3d& v) {
 }
 
 TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
-  const auto fire = view_.fire("nadir", goal_.fire_position);
+  const auto fire = view_.fire("nadir", target_);
   feedback.fire_in_view = fire.has_value();
   const double t = toSeconds(now - phase_start_);
   auto next = [&](Phase p) {
@@ -316,15 +379,25 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   // Nadir image: the top (v < cy) is ahead (+x), the left (u < cx) is +y.
   // Where the fire is on the level body: as the latest frame places it in the map, else (out of
   // view, pushed off by a gust) the goal's estimate, which the servo then holds the UAV over.
+  // The target follows the fire as it is seen: the goal's estimate can be a metre off, and from
+  // the release height a metre is out of the nadir camera's view, where the target's blob is lost.
   const Pose3 level = yawOnly(platform_.state().pose);
-  const auto seen = fire ? view_.fireSeenInMap("nadir", goal_.fire_position) : std::nullopt;
-  const Eigen::Vector3d offset = level.linear().transpose() * ((seen ? *seen : goal_.fire_position) - level.translation());
+  // A blob cut by the image border has its centroid pulled towards the UAV: the target holds.
+  const auto seen = fire ? view_.fireSeenInMap("nadir", target_) : std::nullopt;
+  if (seen && !fire->clipped) target_.head<2>() = seen->head<2>();
+  if (seen) placing_ = true;
+  const Eigen::Vector3d offset = level.linear().transpose() * (target_ - level.translation());
   const bool placed = seen.has_value() || !fire;  // a view that cannot place frames: the pixel servo
-  auto servo = [&](double off) { return clampAbs(p_.position_gain_1_s * off, p_.max_speed_m_s); };
+  // Over the fire (confirm to descend) the servo runs on both axes; passing, only across.
+  const double dt = toSeconds(now - last_step_);
+  last_step_ = now;
+  const bool across_only = phase_ == Phase::BackOff || phase_ == Phase::Unrolled || phase_ == Phase::Pass || phase_ == Phase::Climb;
+  if (across_only) servo_.integral.x() = 0;
+  const Eigen::Vector3d pi = placed ? servo_(Eigen::Vector3d(across_only ? 0.0 : offset.x(), offset.y(), 0), dt) : Eigen::Vector3d::Zero();
   const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
   // The velocity that centres the UAV over the fire, and whether it is centred.
   auto centring = [&]() -> std::pair<Eigen::Vector3d, bool> {
-    if (placed) return {Eigen::Vector3d(servo(offset.x()), servo(offset.y()), 0), fire && offset.head<2>().norm() < p_.centre_tolerance_m};
+    if (placed) return {Eigen::Vector3d(pi.x(), pi.y(), 0), fire && offset.head<2>().norm() < p_.centre_tolerance_m};
     const Eigen::Vector2d e = image_centre_ - fire->pixel;
     return {Eigen::Vector3d(clampAbs(p_.gain_m_s_per_px * e.y(), p_.max_speed_m_s), clampAbs(p_.gain_m_s_per_px * e.x(), p_.max_speed_m_s), 0),
             e.norm() < p_.centre_tolerance_px};
@@ -351,7 +424,8 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
     }
     case Phase::Descend: {
       if (fire) last_seen_ = now;
-      if (toSeconds(now - last_seen_) > p_.lost_descending_s) {
+      // Placed in the map, the servo holds over the estimate while the fire is out of view.
+      if (toSeconds(now - last_seen_) > (placing_ ? p_.lost_centring_s : p_.lost_descending_s)) {
         command(now, Eigen::Vector3d::Zero());
         return result.message = "uav_blanket: the fire left the image while descending", TaskStep::Aborted;
       }
@@ -362,10 +436,10 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
       return TaskStep::Running;
     }
     case Phase::BackOff:
-      // Backwards until the fire leaves the image (over the top edge), then unroll; across and
-      // in height the servo holds the line over the fire.
-      if (fire) {
-        command(now, Eigen::Vector3d(-p_.pass_speed_m_s, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      // Backwards until the fire is back_off_m ahead (a pixel servo: until it leaves the image
+      // over the top edge), then unroll; across and in height the servo holds the line over it.
+      if (placed ? offset.x() < p_.back_off_m : fire.has_value()) {
+        command(now, Eigen::Vector3d(-p_.pass_speed_m_s, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
         return TaskStep::Running;
       }
       command(now, Eigen::Vector3d::Zero());
@@ -374,13 +448,21 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
       return TaskStep::Running;
     case Phase::Unrolled:
       // A moment for the blanket to hang, then forward over the fire.
-      command(now, Eigen::Vector3d(0, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      command(now, Eigen::Vector3d(0, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
       if (t > 1.0) next(Phase::Pass);
       return TaskStep::Running;
     case Phase::Pass:
-      command(now, Eigen::Vector3d(p_.pass_speed_m_s, placed ? servo(offset.y()) : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      command(now, Eigen::Vector3d(p_.pass_speed_m_s, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
       if (fire) seen_during_pass_ = true;
-      if (seen_during_pass_ && !fire) {
+      // Placed in the map, the release waits for the fire to be drop_ahead_m ahead (the sheet keeps
+      // the pass speed as it falls); a pixel servo releases once the fire has passed out of view.
+      // Off to the side at the release point (a gust): back off and pass again, a few times.
+      if (placed && offset.x() <= p_.drop_ahead_m && std::abs(offset.y()) > p_.drop_tolerance_m && passes_ < p_.max_passes) {
+        ++passes_;
+        next(Phase::BackOff);
+        return TaskStep::Running;
+      }
+      if (placed ? offset.x() <= p_.drop_ahead_m : seen_during_pass_ && !fire) {
         ext_.magnets(msgs::MagnetCommand::Group::Dropping, false);
         next(Phase::Climb);
       } else if (t > 20) {

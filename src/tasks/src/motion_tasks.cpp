@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "brigade/core/angles.hpp"
 #include "brigade/core/clock.hpp"
 #include "brigade/core/polyline.hpp"
 
@@ -154,6 +155,7 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   best_remaining_ = planned_.length_m;
   travelled_ = 0;
   local_failures_ = 0;
+  arrived_.reset();
   // Results of re-plans for the previous goal are dropped when they arrive.
   ++local_state_->generation;
   local_state_->in_flight = false;
@@ -231,7 +233,24 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
   feedback.goal = target_;
   feedback.goal_moved = target_moved_;
   result.travelled_m = travelled_;
-  if (out.status == control::TrackingStatus::GoalReached || remaining < goal_.tolerance_m) {
+  if (out.status == control::TrackingStatus::GoalReached || remaining < goal_.tolerance_m || arrived_) {
+    // A requested heading is part of the goal: the task after it (a facade attack's square
+    // manoeuvre, in body axes) assumes the nose points at the wall. Once there, it turns in place
+    // holding the goal, even when a gust pushes it back out of the tolerance (the tracker would
+    // face the way back instead).
+    if (platform_.isUav() && goal_.yaw && std::abs(angleDifference(*goal_.yaw, yawOf(s.pose))) > params_.yaw_tolerance_rad) {
+      if (!arrived_) arrived_ = now;
+      if (toSeconds(now - *arrived_) < params_.yaw_timeout_s) {
+        // Hold the goal (not the tracker's pull along the path, which faces the travel) and turn.
+        const control::UavTrackerParams& tp = uav_.params();
+        msgs::VelocityCommand c = stopCommand(now);
+        c.linear = tp.gain_1_s * (target_ - p);
+        if (c.linear.norm() > params_.yaw_hold_speed_m_s) c.linear *= params_.yaw_hold_speed_m_s / c.linear.norm();
+        c.yaw_rate = std::clamp(tp.yaw_gain * angleDifference(*goal_.yaw, yawOf(s.pose)), -tp.max_yaw_rate_rad_s, tp.max_yaw_rate_rad_s);
+        platform_.sendVelocity(c);
+        return TaskStep::Running;
+      }
+    }
     platform_.sendVelocity(stopCommand(now));
     if (target_moved_)
       result.message = fmt::format("GoToGoal: the waypoint ({:.2f}, {:.2f}, {:.2f}) was inside inflated space; went to the nearest free point ({:.2f}, {:.2f}, {:.2f})",

@@ -141,6 +141,7 @@ TEST(Extinguish, FacadeWaterServoesInBodyYZAndPumps) {
   w.position = Eigen::Vector3d(0, 0, 3.0);
   UavServoParams p;
   p.eject_s = 20;
+  p.integral_1_s = 0;  // this world has no lag and no gust: the integral only overshoots here
   UavWaterBehaviour b(w, w, w, p);
   FireExtinguishResult r;
   int pumping_outside_zone = 0;
@@ -202,6 +203,56 @@ TEST(Extinguish, BlanketUnrollsBehindAndDropsPastTheFire) {
   EXPECT_GT(w.magnet_positions[1].x(), w.fire_at.x() + 0.4);
   EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), 0.1);
   EXPECT_GT(w.position.z(), 4.5 - 1.5);  // climbed away
+}
+
+// A view that places its frames in the map (as the robot's perception does), with the image
+// border cutting the blob and pulling its centroid inwards.
+struct PlacingWorld : World {
+  double clip_bias_m = 0.0;  ///< how far a clipped blob's centroid places the fire towards the UAV
+  std::optional<FireInImage> fire(const std::string& camera, const std::optional<Eigen::Vector3d>& target) const override {
+    auto f = World::fire(camera, target);
+    if (f) f->clipped = (f->pixel - Eigen::Vector2d(160, 120)).cwiseAbs().maxCoeff() > 90;
+    return f;
+  }
+  std::optional<Eigen::Vector3d> fireSeenInMap(const std::string& camera, const Eigen::Vector3d& target) const override {
+    const auto f = fire(camera, target);
+    if (!f) return std::nullopt;
+    if (!f->clipped) return fire_at;
+    Eigen::Vector3d towards = position - fire_at;
+    towards.z() = 0;
+    return fire_at + clip_bias_m * towards.normalized();
+  }
+};
+
+TEST(Extinguish, BlanketFollowsTheFireItSeesNotTheGoalsEstimateNorClippedBlobs) {
+  // The goal's estimate is 0.8 m off, more than the nadir view's half-width at the release
+  // height; blobs at the image border place the fire 0.4 m towards the UAV.
+  PlacingWorld w;
+  w.fire_at = Eigen::Vector3d(1.0, -0.5, 0.0);
+  w.position = Eigen::Vector3d(0.8, -0.6, 3.5);
+  w.clip_bias_m = 0.4;
+  UavBlanketBehaviour b(w, w, w);
+  FireExtinguishResult r;
+  const Eigen::Vector3d estimate = w.fire_at + Eigen::Vector3d(-0.6, 0.5, 0.0);
+  EXPECT_EQ(run(b, w, {ExtinguishVariant::UavBlanket, estimate}, 120, r), TaskStep::Succeeded) << r.message;
+  ASSERT_EQ(w.magnet_log, (std::vector<std::string>{"rolling", "dropping"}));
+  // Released over the fire it saw, drop_ahead_m short of it along the pass (body x = world x).
+  const BlanketParams p;
+  EXPECT_NEAR(w.magnet_positions[1].x(), w.fire_at.x() - p.drop_ahead_m, 0.1);
+  EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), p.drop_tolerance_m);
+}
+
+TEST(Extinguish, PiServoTakesOutASteadyGustThatAProportionalServoLeavesAsAnOffset) {
+  // x' = u + d with a steady push d (a slow gust): P leaves d / kp; PI takes it out.
+  auto offset_after = [](double ki) {
+    PiServo servo{1.5, ki, 1.0};
+    double x = 0;
+    const double d = 0.45, dt = 0.05;
+    for (int i = 0; i < 400; ++i) x += (servo(Eigen::Vector3d(-x, 0, 0), dt).x() + d) * dt;
+    return x;
+  };
+  EXPECT_NEAR(offset_after(0.0), 0.45 / 1.5, 0.01);
+  EXPECT_LT(std::abs(offset_after(0.75)), 0.01);
 }
 
 TEST(Extinguish, UgvSightsAimsCalibratesOnTheWetSpotAndPumpsItsAllotment) {

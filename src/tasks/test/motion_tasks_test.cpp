@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "brigade/comm/in_process_network.hpp"
+#include "brigade/core/angles.hpp"
 #include "brigade/map/nav_grid.hpp"
 #include "brigade/tasks/motion_tasks.hpp"
 
@@ -156,6 +157,46 @@ TEST(GoToGoalLocal, AGoalInsideInflatedSpaceMovesToTheNearestFreePoint) {
   GoToGoalTask strict(robot, planner, {}, {}, tight);
   goal.waypoint = Eigen::Vector3d(11.6, 5, 3);
   EXPECT_NE(strict.check(goal).find("no free cell within"), std::string::npos);
+}
+
+TEST(GoToGoal, AHeadingIsPartOfTheGoal) {
+  // The facade attack's square manoeuvre runs in body axes: GoToGoal with a yaw ends only when the
+  // nose points that way (the hop to the attack point is too short for the tracker's turn), and it
+  // holds the goal while turning.
+  const map::NavGrid prior = airspace(0.6);
+  planning::GlobalPlanner planner(prior, {});
+  struct TurningRobot : FlyingRobot {
+    using FlyingRobot::FlyingRobot;
+    double yaw = 0;
+    void turn(double dt) {
+      yaw += last.yaw_rate * dt;
+      s.pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    }
+  };
+  TurningRobot robot({3, 6, 3});
+  robot.yaw = 2.5;  // facing away from the wall
+  robot.turn(0);
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal goal;
+  goal.waypoint = Eigen::Vector3d(4, 6, 3);
+  goal.yaw = 0.0;
+  ASSERT_EQ(task.check(goal), "");
+  task.start(goal, Time{});
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  Time now;
+  TaskStep s = TaskStep::Running;
+  double farthest = 0;
+  for (int i = 0; i < 400 && s == TaskStep::Running; ++i) {
+    now += milliseconds(50);
+    robot.advance(0.05, now);
+    robot.turn(0.05);
+    s = task.step(now, f, r);
+    farthest = std::max(farthest, (robot.s.pose.translation() - goal.waypoint).norm());
+  }
+  ASSERT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_LT(std::abs(angleDifference(0.0, robot.yaw)), MotionTaskParams{}.yaw_tolerance_rad + 1e-9);
+  EXPECT_LT((robot.s.pose.translation() - goal.waypoint).norm(), 0.35);
 }
 
 TEST(UavTracker, FollowsACornerInsteadOfCuttingIt) {

@@ -2,7 +2,9 @@
 // Pure pursuit for the skid-steer UGV (the paper's tracker): steer towards the point one
 // look-ahead distance along the path, with the heading change atan2(y, x) of that point in the
 // robot frame; slow down near the goal and in sharp turns, turn in place when the point is far off
-// to the side, stop within the goal tolerance.
+// to the side, stop within the goal tolerance. The look-ahead point is pulled back along the path
+// until the chord to it passes each path vertex before it within `max_chord_deviation_m`, as the
+// UAV tracker's carrot: a look-ahead past a turn just beyond a door cut the corner into its jamb.
 
 #include <vector>
 
@@ -24,6 +26,7 @@ struct PurePursuitParams {
   double slow_down_radius_m = 1.0;  ///< speed falls linearly to the goal within this distance
   double min_speed_m_s = 0.05;
   double goal_tolerance_m = 0.2;
+  double max_chord_deviation_m = 0.1;  ///< how far the line to the look-ahead point may leave the path [m]
   void visit(ParamVisitor& v) {
     v.value("lookahead_m", lookahead_m, "look-ahead distance [m]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "speed limit [m/s]", positive<double>());
@@ -33,8 +36,15 @@ struct PurePursuitParams {
     v.value("slow_down_radius_m", slow_down_radius_m, "slow-down distance before the goal [m]", {.min = 0.0});
     v.value("min_speed_m_s", min_speed_m_s, "slowest forward speed while tracking [m/s]", {.min = 0.0});
     v.value("goal_tolerance_m", goal_tolerance_m, "distance at which the goal is reached [m]", positive<double>());
+    v.value("max_chord_deviation_m", max_chord_deviation_m, "how far the line to the look-ahead point may leave the path at a turn [m]", {.min = 0.01, .max = 5.0});
   }
 };
+
+/// The point `lookahead_m` along `path` from `at`, pulled back until the chord from `p` to it
+/// passes every path vertex before it within `max_deviation_m` (at least to the last vertex
+/// passed: a corner itself). `planar` measures in x-y only.
+Eigen::Vector3d chordLimitedLookahead(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p, const PathPosition& at, double lookahead_m,
+                                      double max_deviation_m, bool planar = false);
 
 enum class TrackingStatus { Tracking, GoalReached, NoPath };
 

@@ -7,7 +7,9 @@
 // path until the chord from the robot to it stays within `max_chord_deviation_m` of every vertex
 // it passes (so a corner of an any-angle path, which hugs the inflated obstacles, is not cut), the
 // saturation keeps the command's direction (scaling all axes by the tightest limit), and the
-// speed ramps down before sharp turns as before the goal.
+// speed ramps down before sharp turns as before the goal. The speed limits (a slow sweep, the ramp
+// before a corner) bound the progress along the path only: the pull back onto it has the full
+// axis limits, or a gust through the velocity loop pushes a slow UAV sideways into a facade.
 
 #include <optional>
 #include <vector>
@@ -25,6 +27,8 @@ namespace brigade::control {
 struct UavTrackerParams {
   double lookahead_m = 1.5;
   double gain_1_s = 1.0;             ///< proportional gain per axis [1/s]
+  /// Gain back onto the path [1/s], outside the speed limit: gusts pass the velocity loop in part.
+  double cross_track_gain_1_s = 1.2;
   double max_horizontal_m_s = 2.0;
   double max_vertical_m_s = 1.0;
   double max_acceleration_m_s2 = 1.5;
@@ -37,6 +41,7 @@ struct UavTrackerParams {
   void visit(ParamVisitor& v) {
     v.value("lookahead_m", lookahead_m, "carrot distance along the path [m]", positive<double>());
     v.value("gain_1_s", gain_1_s, "proportional gain per axis [1/s]", positive<double>());
+    v.value("cross_track_gain_1_s", cross_track_gain_1_s, "gain back onto the path, outside the speed limit [1/s]", positive<double>());
     v.value("max_horizontal_m_s", max_horizontal_m_s, "horizontal speed limit per axis [m/s]", positive<double>());
     v.value("max_vertical_m_s", max_vertical_m_s, "vertical speed limit [m/s]", positive<double>());
     v.value("max_acceleration_m_s2", max_acceleration_m_s2, "trapezoidal profile acceleration [m/s^2]", positive<double>());

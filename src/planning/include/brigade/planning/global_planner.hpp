@@ -19,10 +19,14 @@ struct GlobalPlannerParams {
   LazyThetaStarParams search;
   double snap_radius_m = 1.0;
   bool check_reachability = true;  ///< label free regions once, and fail at once between separate ones
+  /// A start outside the map (a gust or a manoeuvre carried the UAV past its edge) is planned from
+  /// the nearest point inside, with the straight line back in first, when within this of the map.
+  double return_from_outside_m = 15.0;
   void visit(ParamVisitor& v) {
     v.group("search", search, "Lazy Theta* parameters");
     v.value("snap_radius_m", snap_radius_m, "how far a blocked start or goal may be moved to a free cell [m]", {.min = 0.0, .max = 20.0});
     v.value("check_reachability", check_reachability, "fail at once when start and goal lie in separate free regions");
+    v.value("return_from_outside_m", return_from_outside_m, "how far outside the map a start may be: planned from the nearest point inside [m]", {.min = 0.0, .max = 100.0});
   }
 };
 

@@ -3,7 +3,9 @@
 // for the UGV), rebuilt at every scan from the prior map and the latest LIDAR points (3D clouds,
 // or the UGV's planar scans, as the paper's UGV used its 2D LIDAR), planned with Lazy Theta*
 // towards a look-ahead point on the global path. Obstacles the prior map lacks that block the
-// global path are reported, and a local failure asks for a global re-plan.
+// global path are reported, and a local failure asks for a global re-plan. While the global path
+// is clear in the window the plan is that stretch of it (from the point closest to the robot), so a
+// robot pushed off it is brought back instead of re-planned from where it drifted to.
 
 #include <deque>
 #include <optional>
@@ -30,6 +32,9 @@ struct LocalPlannerParams {
   double inflation_m = 0.4;
   int scans_kept = 3;               ///< the latest scans fused into the grid
   double snap_radius_m = 0.6;
+  /// The global path is kept (not re-planned from the robot) while it is clear in the window and
+  /// the robot is within this of it; 0: always search from the robot.
+  double keep_global_within_m = 2.0;
   LazyThetaStarParams search;
   void visit(ParamVisitor& v) {
     v.value("size_m", size_m, "window size around the robot [m]");
@@ -41,6 +46,7 @@ struct LocalPlannerParams {
     v.value("inflation_m", inflation_m, "robot radius [m]", {.min = 0.0});
     v.value("scans_kept", scans_kept, "latest scans fused", {.min = 1, .max = 50});
     v.value("snap_radius_m", snap_radius_m, "how far a blocked local goal may move [m]", {.min = 0.0});
+    v.value("keep_global_within_m", keep_global_within_m, "keep the global path while clear and the robot within this of it [m]", {.min = 0.0});
     v.group("search", search, "Lazy Theta* parameters of the local search");
     v.check((size_m.array() > 0).all(), "size_m", "must be positive on every axis");
   }
@@ -52,6 +58,7 @@ struct LocalPlan {
   std::vector<Eigen::Vector3d> path;      ///< world, from the robot to the local goal
   Eigen::Vector3d local_goal = Eigen::Vector3d::Zero();
   bool goal_is_final = false;             ///< the local goal is the global path's end
+  bool follows_global = false;            ///< the path is the global path's own stretch (clear in the window)
   bool global_path_blocked = false;       ///< an obstacle missing from the prior map sits on the global path
   bool replan_global = false;             ///< ask the global planner again
   SearchStatistics stats;

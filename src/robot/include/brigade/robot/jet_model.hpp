@@ -89,6 +89,10 @@ struct JetAim {
   double pan = 0, tilt = 0;        ///< the unit's joints that put the jet on the fire (pan & tilt)
 };
 
+/// For a body-mounted nozzle: where the jet crosses the distance of `fire_body` ahead (level body
+/// frame, x forward, z up); nothing for a nozzle on the pan & tilt unit or beyond the jet's reach.
+std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body);
+
 /// The lock-on zone for a fire at `fire_body` (in the level body frame: x forward, z up): for a
 /// body-mounted nozzle, where the jet crosses the fire's distance ahead (the servo moves the
 /// robot across and up); for a nozzle on the pan & tilt unit, the joints that put the jet

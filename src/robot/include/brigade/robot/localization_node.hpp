@@ -44,6 +44,8 @@ class LocalizationNode {
                    const Pose3& start_pose, const RandomStream& filter_stream, const RandomStream& latency_stream);
 
   const LocalizationNodeStatistics& statistics() const { return stats_; }
+  /// Results dropped because the onboard computer fell too far behind (ComputeStage's backlog).
+  std::uint64_t droppedResults() const { return compute_.dropped(); }
 
  private:
   void onRegistered(const msgs::PointCloud& registered);

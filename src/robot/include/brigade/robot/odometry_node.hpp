@@ -32,6 +32,8 @@ class OdometryNode {
 
   const OdometryNodeStatistics& statistics() const { return stats_; }
   const odometry::LidarOdometry& odometry() const { return odometry_; }
+  /// Results dropped because the onboard computer fell too far behind (ComputeStage's backlog).
+  std::uint64_t droppedResults() const { return compute_.dropped(); }
 
  private:
   void onScan(const msgs::PointCloud& scan);

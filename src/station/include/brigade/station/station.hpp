@@ -1,9 +1,10 @@
 #pragma once
 // The control station (paper, Section 6.2, and beyond it): it starts the robots' missions in the
 // team's order with their delays, never lets two UAVs take off at once (the take-off zone is
-// locked until the UAV that has it is airborne and out of it), relays the team's state (robots'
-// poses, fires reported) to every robot, and keeps airborne UAVs apart by holding the later one
-// when two come closer than the minimum separation. It plans nothing and never sees the truth:
+// locked until the UAV that has it is airborne, out of it and past the hold distance from the next
+// one's start), relays the team's state (robots' poses, fires reported) to every robot, and keeps
+// airborne UAVs apart by holding the later one (it backs away) and braking the earlier one (it
+// hovers) when two come within the minimum separation plus the hold margin. It plans nothing and never sees the truth:
 // only what the robots report on the Bus. Robots carry on without it (comm outages).
 //
 // Re-tasking: a fire the robots report (merged across robots by distance) that none of them
@@ -48,6 +49,10 @@ struct StationParams {
   double release_margin_m = 1.5;
   /// Holding starts this far beyond the minimum, so the later UAV stops before the limit.
   double hold_margin_m = 2.0;
+  /// The earlier UAV of a held pair hovers while within the hold distance, and moves on this far
+  /// beyond it (the later one backs off slower than the earlier one flies).
+  double brake_release_margin_m = 0.5;
+  bool brake_earlier_uav = true;  ///< false: only the later UAV of a pair is held (as before)
   /// The take-off zone (x, y box); empty: no zone lock beyond one take-off at a time.
   Eigen::Vector2d takeoff_min = Eigen::Vector2d::Zero(), takeoff_max = Eigen::Vector2d::Zero();
   double takeoff_clear_height_m = 2.0;  ///< a UAV this high and out of the zone frees it
@@ -125,6 +130,7 @@ class Station {
     bool goal_accepted = false, goal_pending = false, launched = false, done = false;
     double launch_time_s = 0, last_send_s = -1e9;
     std::optional<std::string> held_for;  ///< held to keep clear of this UAV
+    std::optional<std::string> braked_for;  ///< hovering while this UAV, held for it, is close
   };
   void supervise();
   void relay();

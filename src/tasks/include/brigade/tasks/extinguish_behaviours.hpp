@@ -36,6 +36,7 @@ struct FireInImage {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   std::size_t pixels = 0;
   Time stamp;
+  bool clipped = false;  ///< the blob touches the image border: its centroid is pulled inwards
 };
 
 /// The image area where the water hits. Not hand-set: the robot computes it from its jet model,
@@ -62,6 +63,11 @@ class ThermalFireView {
   /// rather than on the pixel keeps the UAV's own lean (it tilts to accelerate) out of the loop.
   /// Nothing without a fresh frame showing it (and from views that cannot place a frame).
   virtual std::optional<Eigen::Vector3d> fireSeenInMap(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
+  /// Body-mounted nozzles: where the jet passes the fire at `target_map` from the latest pose,
+  /// less the fire (level body frame; x is zero): the miss a servo in metres drives to zero at the
+  /// pose's rate, with neither the blob's noise nor the flame above the opening in the loop.
+  /// Nothing beyond the jet's reach (and from views without a jet model).
+  virtual std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
 
   // Pan & tilt units (the camera rides on the unit with the hose).
   /// The joints (pan, tilt) that put the jet on the fire at `target_map`, from its blob's
@@ -123,19 +129,44 @@ struct UgvWaterParams {
   }
 };
 
+/// A proportional-integral servo, per axis. The integral takes out the slow part of the gusts
+/// (seconds of correlation) that a proportional servo behind the autopilot's velocity lag leaves
+/// as a standing offset; it is clamped so that it alone never asks for more than `limit`.
+struct PiServo {
+  double kp = 1.0;
+  double ki = 0.0;
+  double limit = 1.0;
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+  void reset() { integral.setZero(); }
+  Eigen::Vector3d operator()(const Eigen::Vector3d& error, double dt);
+};
+
 /// Shared by the UAV behaviours.
 struct UavServoParams {
   double gain_m_s_per_px = 0.01;
   double max_speed_m_s = 0.6;
   double confirm_speed_m_s = 0.4;
   double confirm_leg_s = 3.0;       ///< one side of the square
-  double eject_s = 40;
-  double lost_s = 3.0;              ///< the fire out of view this long while pumping: ABORTED
+  double eject_s = 60;
+  double lost_s = 6.0;              ///< out of view (held where it was last seen) or reach this long: ABORTED
   int lock_frames = 3;
+  double integral_1_s = 0.5;        ///< integral gain over proportional gain (1 / integral time)
+  /// Facade, with a view that gives the jet's miss (ThermalFireView::jetMiss): the servo in metres.
+  double position_gain_1_s = 4.0;
+  double position_max_speed_m_s = 1.5;  ///< gusts push at up to about 1 m/s: a slower servo is carried off
+  double pump_tolerance_m = 0.08;   ///< pumps with the miss under this (the opening is 0.3 m)
   double standoff_gain_1_s = 0.8;   ///< facade: body x speed per metre off the attack distance
   double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
+  double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
+  double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
   void visit(ParamVisitor& v) {
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
+    v.value("integral_1_s", integral_1_s, "integral over proportional gain of the servo [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("position_gain_1_s", position_gain_1_s, "facade: body speed per metre of the jet's miss [1/s]", positive<double>());
+    v.value("position_max_speed_m_s", position_max_speed_m_s, "facade: speed limit of the servo in metres [m/s]", positive<double>());
+    v.value("pump_tolerance_m", pump_tolerance_m, "facade: pump with the jet's miss under this [m]", positive<double>());
+    v.value("max_standoff_m", max_standoff_m, "facade: farthest attack distance held [m]", positive<double>());
+    v.value("standoff_max_speed_m_s", standoff_max_speed_m_s, "facade: speed limit of the attack-distance hold [m/s]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("standoff_gain_1_s", standoff_gain_1_s, "facade: body x speed per metre off the attack distance [1/s]", positive<double>());
     v.value("min_standoff_m", min_standoff_m, "facade: closest attack distance held [m]", positive<double>());
@@ -178,12 +209,18 @@ struct BlanketParams {
   /// With a view that places the fire in the map (ThermalFireView::fireSeenInMap) the servo runs
   /// on the horizontal offset in metres: the pixel moves as the UAV leans, and a pixel servo
   /// chases its own tilt.
-  double position_gain_1_s = 0.8;
+  double position_gain_1_s = 1.5;
+  double integral_1_s = 0.5;        ///< integral over proportional gain of the position servo [1/s]
   double centre_tolerance_m = 0.25;
   double lost_centring_s = 10.0;    ///< out of view this long while centring (over the estimate): ABORTED
-  double lost_descending_s = 3.0;   ///< out of view this long while descending: ABORTED
+  double lost_descending_s = 3.0;   ///< out of view this long while descending on the pixel servo: ABORTED
   double release_height_m = 2.0;    ///< above the fire
   double pass_speed_m_s = 0.5;
+  double back_off_m = 1.0;          ///< backs off until the fire is this far ahead (or out of view)
+  /// Released with the fire this far ahead: the sheet keeps about the pass speed for its ~0.6 s fall.
+  double drop_ahead_m = 0.15;
+  double drop_tolerance_m = 0.25;   ///< released only this close across the pass line ...
+  int max_passes = 3;               ///< ... else it backs off and passes again, this many passes in all
   double climb_speed_m_s = 1.5;
   double climb_s = 2.0;
   double confirm_speed_m_s = 0.4;
@@ -193,11 +230,16 @@ struct BlanketParams {
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("centre_tolerance_px", centre_tolerance_px, "centred over the fire within [px]", positive<double>());
     v.value("position_gain_1_s", position_gain_1_s, "body speed per metre of horizontal offset, with the fire placed in the map [1/s]", positive<double>());
+    v.value("integral_1_s", integral_1_s, "integral over proportional gain of the position servo [1/s]", {.min = 0.0, .max = 10.0});
     v.value("centre_tolerance_m", centre_tolerance_m, "centred over the fire within, with the fire placed in the map [m]", positive<double>());
     v.value("lost_centring_s", lost_centring_s, "fire out of view this long while centring aborts [s]", positive<double>());
     v.value("lost_descending_s", lost_descending_s, "fire out of view this long while descending aborts [s]", positive<double>());
     v.value("release_height_m", release_height_m, "height above the fire to release from [m]", positive<double>());
     v.value("pass_speed_m_s", pass_speed_m_s, "speed backing off and passing over the fire [m/s]", positive<double>());
+    v.value("back_off_m", back_off_m, "back off until the fire is this far ahead, with the fire placed in the map [m]", positive<double>());
+    v.value("drop_ahead_m", drop_ahead_m, "release with the fire this far ahead, with the fire placed in the map [m]", {.min = -2.0, .max = 2.0});
+    v.value("drop_tolerance_m", drop_tolerance_m, "released only this close across the pass line, with the fire placed in the map [m]", positive<double>());
+    v.value("max_passes", max_passes, "passes over the fire before it is released whatever the lateral offset", {.min = 1, .max = 10});
     v.value("climb_speed_m_s", climb_speed_m_s, "climb speed after the drop [m/s]", positive<double>());
     v.value("climb_s", climb_s, "climb duration [s]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
@@ -268,6 +310,10 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   double standoff_m_ = 2.5;
   double standoffHold() const;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  PiServo servo_;
+  PiServo metric_servo_;
+  Time last_step_, last_in_reach_;
+  std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
 };
 
 class UavBlanketBehaviour final : public ExtinguishBehaviour {
@@ -287,9 +333,14 @@ class UavBlanketBehaviour final : public ExtinguishBehaviour {
   Extinguisher& ext_;
   BlanketParams p_;
   FireExtinguishGoal goal_;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();  ///< the goal's fire, moved to where it is seen
   Phase phase_ = Phase::Confirm;
   Time phase_start_, last_seen_;
   bool seen_during_pass_ = false;
+  int passes_ = 1;
+  bool placing_ = false;  ///< the view has placed the fire in the map in this attack
+  PiServo servo_;
+  Time last_step_;
   Eigen::Vector2d image_centre_{160, 120};
 };
 

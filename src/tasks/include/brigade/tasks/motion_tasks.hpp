@@ -29,12 +29,20 @@ struct MotionTaskParams {
   /// A goal inside inflated space (an attack point close to a facade) moves to the nearest free
   /// cell within this distance instead of being flown into; farther: refused.
   double goal_free_radius_m = 3.0;
+  /// A UAV goal with a heading is reached when the nose is within this of it too (turning in
+  /// place at the goal for at most yaw_timeout_s, then it succeeds anyway).
+  double yaw_tolerance_rad = 0.15;
+  double yaw_timeout_s = 10.0;
+  double yaw_hold_speed_m_s = 1.0;  ///< the pull back to the goal while turning there
   void visit(ParamVisitor& v) {
     v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
     v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
     v.value("land_timeout_s", land_timeout_s, "Land aborts after [s]", positive<double>());
     v.value("stall_timeout_s", stall_timeout_s, "GoToGoal aborts without 0.2 m of progress for [s]", positive<double>());
     v.value("goal_free_radius_m", goal_free_radius_m, "how far a goal inside inflated space may move to free space [m]", {.min = 0.0, .max = 20.0});
+    v.value("yaw_tolerance_rad", yaw_tolerance_rad, "a UAV goal's heading is reached within [rad]", {.min = 0.01, .max = 3.2});
+    v.value("yaw_timeout_s", yaw_timeout_s, "longest turn in place at the goal [s]", {.min = 0.0, .max = 120.0});
+    v.value("yaw_hold_speed_m_s", yaw_hold_speed_m_s, "speed limit of the hold at the goal while turning [m/s]", positive<double>());
   }
 };
 
@@ -94,7 +102,8 @@ class LandTask final : public Task<LandGoal, LandFeedback, LandResult> {
   Time started_;
 };
 
-/// Goes to a waypoint along a global plan; CANCELED (not accepted) when there is no path.
+/// Goes to a waypoint along a global plan; CANCELED (not accepted) when there is no path. A UAV
+/// goal with a yaw ends once the nose points that way too (turning in place at the goal).
 class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalResult> {
  public:
   /// `planner` plans on the prior map (3D for UAVs, the floor slice for the UGV).
@@ -140,6 +149,7 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
   bool target_moved_ = false;
   std::vector<Eigen::Vector3d> global_path_, tracked_;
   Time last_step_, last_progress_, next_local_;
+  std::optional<Time> arrived_;  ///< when the position was reached (turning to the heading since)
   double best_remaining_ = 0, travelled_ = 0;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   planning::LocalPlanner* local_ = nullptr;
