@@ -1,6 +1,7 @@
 #include "brigade/robot/localization_node.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace brigade::robot {
 
@@ -143,7 +144,10 @@ void LocalizationNode::step(const msgs::PointCloud& scan, const Pose3& odom, Tim
   in.roll = rpy.roll;
   in.pitch = rpy.pitch;
   if (imu_ && params_.use_compass) in.compass_yaw = wrapAngle(yawOf(imu_->orientation.toRotationMatrix()) + calibration_.compass_offset_rad);
-  if (altitude_ && params_.use_altimeter && std::abs(altitude_->header.stamp.seconds() - now_s) < kSensorMaxAge)
+  // An altimeter out of range (nothing below within its reach, or a bad echo) reports no finite
+  // range: that update goes without it instead of ending the robot's localization.
+  if (altitude_ && params_.use_altimeter && std::abs(altitude_->header.stamp.seconds() - now_s) < kSensorMaxAge &&
+      std::isfinite(altitude_->height_m) && altitude_->height_m >= 0)
     in.altitude_m = altitude_->height_m;
   if (gps_ && params_.use_gps && gps_->status != msgs::GpsFix::Status::NoFix &&
       std::abs(gps_->header.stamp.seconds() - now_s) < kSensorMaxAge) {

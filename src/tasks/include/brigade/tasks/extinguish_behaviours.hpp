@@ -154,7 +154,7 @@ struct UavServoParams {
   /// Facade, with a view that gives the jet's miss (ThermalFireView::jetMiss): the servo in metres.
   double position_gain_1_s = 4.0;
   double position_max_speed_m_s = 1.5;  ///< gusts push at up to about 1 m/s: a slower servo is carried off
-  double pump_tolerance_m = 0.08;   ///< pumps with the miss under this (the opening is 0.3 m)
+  double pump_tolerance_m = 0.12;   ///< pumps with the miss under this (the opening is 0.3 m)
   double standoff_gain_1_s = 0.8;   ///< facade: body x speed per metre off the attack distance
   double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
   double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
