@@ -17,24 +17,16 @@ double distanceToSegment(Eigen::Vector3d q, Eigen::Vector3d a, Eigen::Vector3d b
 
 Eigen::Vector3d chordLimitedLookahead(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p, const PathPosition& at, double lookahead_m,
                                       double max_deviation_m, bool planar) {
-  // Path vertices after the closest point, with their distance along the path from it.
-  std::vector<std::pair<double, std::size_t>> ahead;
-  double along = 0;
-  Eigen::Vector3d prev = at.closest;
-  for (std::size_t i = at.segment + 1; i < path.size() && along < lookahead_m; ++i) {
-    along += (path[i] - prev).norm();
-    prev = path[i];
-    ahead.emplace_back(along, i);
-  }
+  const auto ahead = verticesAhead(path, at, lookahead_m);
   double length = lookahead_m;
   for (;;) {
     const Eigen::Vector3d c = pointAlong(path, at, length);
     double worst = 0;
     double last_vertex = 0;  // the farthest vertex strictly before the look-ahead point
-    for (const auto& [d, i] : ahead) {
-      if (d >= length - 1e-9) break;
-      worst = std::max(worst, distanceToSegment(path[i], p, c, planar));
-      last_vertex = d;
+    for (const auto& v : ahead) {
+      if (v.along_m >= length - 1e-9) break;
+      worst = std::max(worst, distanceToSegment(path[v.index], p, c, planar));
+      last_vertex = v.along_m;
     }
     if (worst <= max_deviation_m || last_vertex <= 0) return c;
     // Shorten: a quarter of the way back towards the last vertex passed, and at least to it.

@@ -45,6 +45,19 @@ Eigen::Vector3d pointAlong(const std::vector<Eigen::Vector3d>& path, const PathP
   return path.back();
 }
 
+std::vector<VertexAhead> verticesAhead(const std::vector<Eigen::Vector3d>& path, const PathPosition& from, double horizon_m) {
+  std::vector<VertexAhead> out;
+  double along = 0;
+  Eigen::Vector3d prev = from.closest;
+  for (std::size_t i = from.segment + 1; i < path.size(); ++i) {
+    along += (path[i] - prev).norm();
+    prev = path[i];
+    if (along >= horizon_m - 1e-9) break;
+    out.push_back({along, i});
+  }
+  return out;
+}
+
 double pathLength(const std::vector<Eigen::Vector3d>& path) {
   double l = 0;
   for (std::size_t i = 1; i < path.size(); ++i) l += (path[i] - path[i - 1]).norm();

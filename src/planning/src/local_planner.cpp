@@ -120,14 +120,7 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
   // drifted 2 m off its path into tower_west, re-plan by re-plan).
   if (at.distance_m <= params_.keep_global_within_m) {
     std::vector<Eigen::Vector3d> along{at.closest};
-    double d = 0;
-    Eigen::Vector3d prev = at.closest;
-    for (std::size_t i = at.segment + 1; i < global_path.size(); ++i) {
-      d += (global_path[i] - prev).norm();
-      prev = global_path[i];
-      if (d >= ahead - 1e-9) break;
-      along.push_back(global_path[i]);
-    }
+    for (const auto& v : verticesAhead(global_path, at, ahead)) along.push_back(global_path[v.index]);
     along.push_back(goal);
     const CellMask inflated{grid.blockedMask().data(), geo.size};
     bool clear = true;

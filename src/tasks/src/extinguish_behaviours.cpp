@@ -200,7 +200,6 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   // The attack distance the approach left us at, held while the servo works across the wall.
   standoff_m_ = std::clamp((yawOnly(platform_.state().pose).inverse() * target_).x(), facade_.min_standoff_m,
                            std::max(facade_.min_standoff_m, facade_.max_standoff_m));
-  servo_ = PiServo{facade_.gain_m_s_per_px, facade_.gain_m_s_per_px * facade_.integral_1_s, facade_.max_speed_m_s};
   metric_servo_ = PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s};
   last_step_ = last_in_reach_ = now;
   seen_from_.reset();
@@ -320,8 +319,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
             clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
   } else {
     // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
-    const Eigen::Vector3d v = servo_(Eigen::Vector3d(0, e.x(), e.y()), dt);
-    command(now, Eigen::Vector3d(standoffHold(), v.y(), v.z()), 0);
+    command(now, Eigen::Vector3d(standoffHold(), clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
   }
   locked_ = zone->contains(fire->pixel) ? locked_ + 1 : 0;
   if (phase_ == Phase::Centre && locked_ >= lock_frames) {
@@ -377,12 +375,12 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
     phase_start_ = now;
   };
   // Nadir image: the top (v < cy) is ahead (+x), the left (u < cx) is +y.
-  // Where the fire is on the level body: as the latest frame places it in the map, else (out of
-  // view, pushed off by a gust) the goal's estimate, which the servo then holds the UAV over.
-  // The target follows the fire as it is seen: the goal's estimate can be a metre off, and from
-  // the release height a metre is out of the nadir camera's view, where the target's blob is lost.
+  // The target starts at the goal's estimate and follows the fire as the frames place it in the
+  // map: the estimate can be a metre off, and from the release height a metre is out of the nadir
+  // camera's view, where the target's blob is lost. Out of view (a gust) the servo holds the UAV
+  // over the target; a blob cut by the image border (its centroid pulled towards the UAV) leaves
+  // it where it is.
   const Pose3 level = yawOnly(platform_.state().pose);
-  // A blob cut by the image border has its centroid pulled towards the UAV: the target holds.
   const auto seen = fire ? view_.fireSeenInMap("nadir", target_) : std::nullopt;
   if (seen && !fire->clipped) target_.head<2>() = seen->head<2>();
   if (seen) placing_ = true;

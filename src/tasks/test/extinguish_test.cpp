@@ -141,7 +141,6 @@ TEST(Extinguish, FacadeWaterServoesInBodyYZAndPumps) {
   w.position = Eigen::Vector3d(0, 0, 3.0);
   UavServoParams p;
   p.eject_s = 20;
-  p.integral_1_s = 0;  // this world has no lag and no gust: the integral only overshoots here
   UavWaterBehaviour b(w, w, w, p);
   FireExtinguishResult r;
   int pumping_outside_zone = 0;

@@ -23,4 +23,12 @@ PathPosition closestOnPath(const std::vector<Eigen::Vector3d>& path, const Eigen
 Eigen::Vector3d pointAlong(const std::vector<Eigen::Vector3d>& path, const PathPosition& from, double distance_m);
 double pathLength(const std::vector<Eigen::Vector3d>& path);
 
+struct VertexAhead {
+  double along_m = 0.0;    ///< distance along the path from the query position
+  std::size_t index = 0;   ///< the vertex in the path
+};
+/// The path's vertices after `from`, with their distance along the path from it, those closer
+/// than `horizon_m`.
+std::vector<VertexAhead> verticesAhead(const std::vector<Eigen::Vector3d>& path, const PathPosition& from, double horizon_m);
+
 }  // namespace brigade

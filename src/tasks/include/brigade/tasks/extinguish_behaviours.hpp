@@ -150,7 +150,7 @@ struct UavServoParams {
   double eject_s = 60;
   double lost_s = 6.0;              ///< out of view (held where it was last seen) or reach this long: ABORTED
   int lock_frames = 3;
-  double integral_1_s = 0.5;        ///< integral gain over proportional gain (1 / integral time)
+  double integral_1_s = 0.5;        ///< facade, servo in metres: integral over proportional gain (1 / integral time)
   /// Facade, with a view that gives the jet's miss (ThermalFireView::jetMiss): the servo in metres.
   double position_gain_1_s = 4.0;
   double position_max_speed_m_s = 1.5;  ///< gusts push at up to about 1 m/s: a slower servo is carried off
@@ -161,7 +161,7 @@ struct UavServoParams {
   double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
   void visit(ParamVisitor& v) {
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
-    v.value("integral_1_s", integral_1_s, "integral over proportional gain of the servo [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("integral_1_s", integral_1_s, "facade: integral over proportional gain of the servo in metres [1/s]", {.min = 0.0, .max = 10.0});
     v.value("position_gain_1_s", position_gain_1_s, "facade: body speed per metre of the jet's miss [1/s]", positive<double>());
     v.value("position_max_speed_m_s", position_max_speed_m_s, "facade: speed limit of the servo in metres [m/s]", positive<double>());
     v.value("pump_tolerance_m", pump_tolerance_m, "facade: pump with the jet's miss under this [m]", positive<double>());
@@ -310,7 +310,6 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   double standoff_m_ = 2.5;
   double standoffHold() const;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
-  PiServo servo_;
   PiServo metric_servo_;
   Time last_step_, last_in_reach_;
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
