@@ -10,6 +10,7 @@
 
 #include "brigade/core/error.hpp"
 #include "brigade/core/params.hpp"
+#include "brigade/robot/onboard_config.hpp"
 #include "map_build.hpp"
 
 namespace brigade::app {
@@ -38,6 +39,35 @@ std::string fileBytes(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+// What of a robot's onboard file the mapping run reads: its sensors' mounting and LOAM. The
+// fire, navigation and localization sections can change without invalidating the map.
+struct MappingInputs {
+  robot::OnboardConfig c;
+  void visit(ParamVisitor& v) {
+    v.group("lidar", c.lidar, "");
+    v.group("imu", c.imu, "");
+    v.value("odometry_source", c.odometry_source, "");
+    v.group("odometry", c.odometry, "");
+    v.value("odometry_uses_gyro", c.odometry_uses_gyro, "");
+    v.group("odometry_compute", c.odometry_compute, "");
+  }
+};
+// The robot's simulated hardware as the mapping run has it: without its thermal cameras (the run
+// takes them off), so a camera's mounting can change without a new map.
+std::string mappingProfile(const sim::RobotProfile& profile) {
+  sim::RobotProfile copy = profile;
+  copy.thermal_cameras.clear();
+  YamlParamWriter w;
+  copy.visit(w);
+  return w.str();
+}
+std::string mappingInputs(const std::filesystem::path& onboard_file) {
+  MappingInputs in{robot::loadOnboardConfig(onboard_file)};
+  YamlParamWriter w;
+  in.visit(w);
+  return w.str();
+}
 }  // namespace
 
 std::string priorMapKey(const sim::Scenario& scenario, const robot::TeamConfig& team, const sim::MappingFlightParams& flight) {
@@ -48,9 +78,9 @@ std::string priorMapKey(const sim::Scenario& scenario, const robot::TeamConfig& 
   f.add(fmt::format("{:.9g},{:.9g},{:.9g}", scenario.spec.geo_origin[0], scenario.spec.geo_origin[1], scenario.spec.geo_origin[2]));
   for (const auto& r : scenario.spec.robots) {
     f.add(r.name);
-    f.add(fileBytes(dir / r.profile));
+    f.add(mappingProfile(r.loaded));
     f.add(fmt::format("{:.6f},{:.6f},{:.6f},{:.6f}", r.start.x(), r.start.y(), r.start.z(), r.yaw));
-    if (const auto* t = team.find(r.name)) f.add(fileBytes(team.onboardPath(*t)));
+    if (const auto* t = team.find(r.name)) f.add(mappingInputs(team.onboardPath(*t)));
   }
   f.add(fmt::format("{}", fmt::join(team.datum, ",")));
   YamlParamWriter w;
@@ -70,7 +100,7 @@ std::filesystem::path ensurePriorMap(const PriorMapCacheRequest& request, bool& 
   std::filesystem::create_directories(dir.parent_path());
   const std::filesystem::path tmp = dir.string() + fmt::format(".tmp-{}", ::getpid());
   std::filesystem::remove_all(tmp);
-  if (request.live) std::cout << fmt::format("no prior map of {} in the cache: mapping first (brigade map build)\n", scenario.spec.name);
+  if (request.live) std::cout << fmt::format("no prior map of {} in the cache: mapping first (brigade map build)\n", scenario.spec.name) << std::flush;
   MapBuildRequest m;
   m.scenario = request.scenario;
   m.team = request.team;

@@ -1,7 +1,8 @@
 #pragma once
 // The trial's prior-map cache: the mapping run's output (map.bt, calibration.yaml, ...) under the
 // build folder, in a directory named by a hash of everything the map depends on (the arena, the
-// robots that map and their onboard files, the mapping flight's parameters, the program version),
+// robots that map with their profiles (less the thermal cameras, which the mapping run takes off)
+// and the odometry and mounting sections of their onboard files, the mapping flight's parameters, the program version),
 // so a stale map is never used. A missing map is built by the mapping run first.
 
 #include <filesystem>

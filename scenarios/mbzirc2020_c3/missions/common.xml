@@ -20,7 +20,9 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- Fly along a facade while looking for its fire; hover 2.5 m in front of it and spray. -->
+  <!-- Fly along a facade while looking for its fire; hover 2.5 m in front of it and spray. The
+       sweep's rows fly 0.5 m above each floor's fire height: the front camera looks 10 degrees
+       down, so at the row's own height a fire 2.9 m away sits at the image's top edge. -->
   <BehaviorTree ID="FacadeMission">
     <Sequence name="facade">
       <Script code="fd_found := false"/>

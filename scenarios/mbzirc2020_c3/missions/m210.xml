@@ -8,7 +8,7 @@
       <TakeOff height="4.0"/>
       <ForceSuccess>
         <SubTree ID="FacadeMission" name="east_facade"
-                 facade_path="13.5,1,2.5 | 13.5,10,2.5 | 13.5,10,7.5 | 13.5,1,7.5 | 13.5,1,12.5 | 13.5,10,12.5" standoff="2.5;0;0" facing="3.14159"/>
+                 facade_path="13.5,1,3.0 | 13.5,10,3.0 | 13.5,10,8.0 | 13.5,1,8.0 | 13.5,1,13.0 | 13.5,10,13.0" standoff="2.5;0;0" facing="3.14159"/>
       </ForceSuccess>
       <SubTree ID="GotoAndLand" name="home" home="{home}"/>
     </Sequence>

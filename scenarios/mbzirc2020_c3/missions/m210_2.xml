@@ -8,7 +8,7 @@
       <TakeOff height="4.0"/>
       <ForceSuccess>
         <SubTree ID="FacadeMission" name="south_facade"
-                 facade_path="1,-2.5,2.5 | 9,-2.5,2.5 | 9,-2.5,7.5 | 1,-2.5,7.5 | 1,-2.5,12.5 | 9,-2.5,12.5" standoff="0;-2.5;0" facing="1.5708"/>
+                 facade_path="1,-2.5,3.0 | 9,-2.5,3.0 | 9,-2.5,8.0 | 1,-2.5,8.0 | 1,-2.5,13.0 | 9,-2.5,13.0" standoff="0;-2.5;0" facing="1.5708"/>
       </ForceSuccess>
       <SubTree ID="GotoAndLand" name="home" home="{home}"/>
     </Sequence>

@@ -15,7 +15,7 @@
       </ForceSuccess>
       <ForceSuccess>
         <SubTree ID="FacadeMission" name="west_facade"
-                 facade_path="-3,1,7.5 | -3,10,7.5 | -3,10,12.5 | -3,1,12.5" standoff="-2.5;0;0" facing="0.0"/>
+                 facade_path="-3,1,8.0 | -3,10,8.0 | -3,10,13.0 | -3,1,13.0" standoff="-2.5;0;0" facing="0.0"/>
       </ForceSuccess>
       <SubTree ID="GotoAndLand" name="home" home="{home}"/>
     </Sequence>

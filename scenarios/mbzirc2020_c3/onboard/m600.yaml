@@ -37,3 +37,8 @@ fire:
     mount: body
     pose: {offset: [0.5, 0.0, -0.1], roll_pitch_yaw_deg: [0.0, -5.0, 0.0]}
     jet: {exit_speed_m_s: 8.73, drag_time_s: 0.6, spread_deg: 1.5, target_opening_m: 0.3}
+  # The blanket's gripper hangs the sheet 0.3 m aft of the body's centre, as mounted; drop tests
+  # from 2 m put the sheet 0.2 s x the mean wind downwind of the release point.
+  blanket:
+    gripper_offset: [-0.3, 0.0, -0.4]
+    wind_drift_s: 0.2

@@ -48,12 +48,22 @@ std::uint64_t mortonKey(const Eigen::Vector3f& v) {
 
 PreparedScan prepareScan(const msgs::PointCloud& cloud, double roll, double pitch, const LocalizerParams& p,
                          const std::string& robot_frame) {
+  PreparedScan out = prepareScanOrEmpty(cloud, roll, pitch, p, robot_frame);
+  if (out.size() == 0) {
+    if (cloud.empty()) throw Error("localization: the scan has no point");
+    throw Error(fmt::format("localization: no scan point lies between {} m and {} m", p.min_range_m, p.max_range_m));
+  }
+  return out;
+}
+
+PreparedScan prepareScanOrEmpty(const msgs::PointCloud& cloud, double roll, double pitch, const LocalizerParams& p,
+                                const std::string& robot_frame) {
   if (!isRobotFrame(cloud.header.frame_id, robot_frame)) {
     throw Error(fmt::format("localization: the scan is in frame '{}', not the robot frame '{}': transform it "
                             "to the robot frame (LIDAR extrinsics applied) first",
                             cloud.header.frame_id, robot_frame));
   }
-  if (cloud.empty()) throw Error("localization: the scan has no point");
+  if (cloud.empty()) return {};
   if (!std::isfinite(roll) || !std::isfinite(pitch)) throw Error("localization: roll or pitch is not finite");
   const double min2 = p.min_range_m * p.min_range_m, max2 = p.max_range_m * p.max_range_m;
   std::vector<Eigen::Vector3f> kept;
@@ -74,9 +84,7 @@ PreparedScan prepareScan(const msgs::PointCloud& cloud, double roll, double pitc
     }
     kept.push_back(q);
   }
-  if (kept.empty()) {
-    throw Error(fmt::format("localization: no scan point lies between {} m and {} m", p.min_range_m, p.max_range_m));
-  }
+  if (kept.empty()) return {};
   const std::size_t m = std::min<std::size_t>(kept.size(), static_cast<std::size_t>(p.max_scan_points));
   const Eigen::Matrix3f level = rotationFromRollPitchYaw(roll, pitch, 0.0).cast<float>();
   std::vector<std::pair<std::uint64_t, Eigen::Vector3f>> ordered(m);
@@ -532,7 +540,12 @@ StepReport Localizer::step(const StepInput& in) {
   last_odom_ = in.odom;
   have_odom_ = true;
   if (!in.scan) return report;
-  const PreparedScan scan = prepareScan(*in.scan, in.roll, in.pitch, params_);
+  const PreparedScan scan = prepareScanOrEmpty(*in.scan, in.roll, in.pitch, params_);
+  if (scan.size() == 0) {
+    // Nothing in range (the LIDAR on the ground or facing open sky): this step only predicts.
+    report.scan_empty = true;
+    return report;
+  }
   weigh(scan);
   if (health_ == msgs::LocalizationHealth::Lost && params_.relocalize_when_lost && !mcl3d) {
     initializeGlobal(std::nullopt, in.compass_yaw);

@@ -337,6 +337,32 @@ TEST(Localizer, RefusesBadInput) {
   EXPECT_THROW(Localizer(f.grid, f.likelihood, q, RandomStream(1)), Error) << "mcl3d needs its own grid";
 }
 
+TEST(Localizer, AScanWithNothingInRangeOnlyPredicts) {
+  // A LIDAR that sees nothing between min and max range (on the ground, or open sky): the file
+  // tools refuse such a scan; the filter's step predicts, reports it, and goes on.
+  const auto& f = fixture();
+  auto p = defaults();
+  Localizer loc(f.grid, f.likelihood, p, RandomStream(12));
+  loc.initialize({2, 2, 1.5, 0.2}, {0.1, 0.1, 0.05, 0.05});
+  msgs::PointCloud close;
+  close.header.frame_id = "base_link";
+  close.points.assign(50, Eigen::Vector3f(0.1f, 0.0f, 0.0f));  // inside min_range_m
+  EXPECT_THROW(prepareScan(close, 0, 0, p), Error);
+  StepInput in;
+  in.odom = makePose(0, 0, 1.5, 0, 0, 0);
+  in.scan = &close;
+  StepReport r;
+  EXPECT_NO_THROW(r = loc.step(in));
+  EXPECT_TRUE(r.scan_empty);
+  EXPECT_FALSE(r.updated);
+  in.odom = makePose(0.5, 0, 1.5, 0, 0, 0);
+  const msgs::PointCloud none{{{}, "base_link"}, {}};
+  in.scan = &none;
+  EXPECT_NO_THROW(r = loc.step(in));
+  EXPECT_TRUE(r.scan_empty);
+  EXPECT_NEAR(loc.estimate().pose.x, 2.5, 0.2);  // the odometry's 0.5 m, predicted
+}
+
 TEST(Localizer, ParametersLoadWithRanges) {
   const auto ok = readParams<LocalizerParams>(parseYamlText("particles: 500\ngps:\n  alpha: 0.3\n", "loc.yaml"), "loc.yaml");
   EXPECT_EQ(ok.particles, 500);

@@ -154,7 +154,10 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
   // Angular noise of the centroid: the pixel noise plus a share of the blob's extent (a large,
   // flickering blob's centroid wanders), and the attitude.
   const double f = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy);
-  const double pixel_sigma = std::hypot(params.pixel_sigma_px, 0.1 * std::sqrt(static_cast<double>(blob.area)));
+  double pixel_sigma = std::hypot(params.pixel_sigma_px, 0.1 * std::sqrt(static_cast<double>(blob.area)));
+  // A blob the border cuts may go on outside: its centroid can be off by half what shows (a
+  // facade fire swept past drifts 0.3 m from entry to exit, and the tracker took it for moving).
+  if (seg.clipped(blob)) pixel_sigma = std::max(pixel_sigma, 0.5 * (blob.max_px - blob.min_px).cast<double>().maxCoeff());
   const double angle_sigma = std::hypot(pixel_sigma / f, view.attitude_sigma_rad);
 
   double range = 0, range_sigma = 0;

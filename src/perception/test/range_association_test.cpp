@@ -159,6 +159,39 @@ TEST(RangeAssociation, GroundFireFromTheAltitude) {
   EXPECT_GT(far.covariance.eigenvalues().real().maxCoeff(), 50.0);
 }
 
+TEST(RangeAssociation, ABlobTheBorderCutsIsMeasuredLooselyAcrossTheRay) {
+  // A 120 px wide plate 3 m ahead at the image's left border: its centroid can be half of what
+  // shows away from the fire's centre, and the tracker must not take the drift as motion.
+  Eigen::Matrix3d optical_from_body;
+  optical_from_body << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  Viewpoint view;  // 3 m up, looking 45 degrees down at the ground
+  view.T_map_camera.linear() =
+      Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix() * optical_from_body.transpose();
+  view.T_map_camera.translation() = Eigen::Vector3d(0, 0, 3.0);
+  view.ground_z = 0.0;
+  Segmentation seg;
+  seg.width = 320;
+  seg.height = 240;
+  FireBlob blob;
+  blob.centroid = {62, 120};
+  blob.area = 120 * 120;
+  blob.min_px = {2, 60};
+  blob.max_px = {121, 179};
+  const auto whole = measureBlob(blob, seg, camera320(), view, {});
+  blob.min_px.x() = 0;
+  const auto cut = measureBlob(blob, seg, camera320(), view, {});
+  ASSERT_TRUE(seg.cutLeft(blob) && !seg.cutRight(blob) && !seg.cutTop(blob) && !seg.cutBottom(blob));
+  ASSERT_EQ(cut.source, RangeSource::Ground);
+  // Across the ray (the middle eigenvalue: the covariance is round across it), as an angle: the
+  // whole blob's few pixels, the cut one's half its visible width.
+  auto across = [](const FireMeasurement& m) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.covariance);
+    return std::sqrt(es.eigenvalues()(1)) / m.range_m;
+  };
+  EXPECT_LT(across(whole), 0.05);
+  EXPECT_NEAR(across(cut), 0.5 * 119 / 400.0, 0.01);
+}
+
 TEST(RangeAssociation, CovarianceGrowsWithRangeAndPoseUncertainty) {
   Viewpoint view;
   view.position_covariance = Eigen::Matrix3d::Identity() * 0.01;

@@ -7,11 +7,16 @@ BusPlatform::BusPlatform(comm::Bus& bus, std::string robot, bool is_uav, BusPlat
     : bus_(&bus), robot_(std::move(robot)), is_uav_(is_uav), params_(params), poses_(bus, robot_) {
   if (is_uav_)
     subscriptions_.push_back(bus.subscribe<msgs::FlightStatus>(robot_ + "/flight_status", [this](const msgs::FlightStatus& m) { flight_ = m; }));
+  // The mean wind changes slowly: the last one relayed stands through a communication outage.
+  subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) {
+    if (t.wind_samples > 0) wind_ = t.wind;
+  }));
 }
 
 tasks::PlatformState BusPlatform::state() const {
   tasks::PlatformState s;
   s.airborne = is_uav_ && flight_ && flight_->airborne();
+  s.wind = wind_;
   const auto latest = poses_.latest();
   if (!latest) return s;
   s.pose = latest->pose;

@@ -155,8 +155,8 @@ std::optional<tasks::FireInImage> FirePerceptionNode::fire(const std::string& mo
   const auto blob = perception_.blobOf(cam->name, target_map);
   if (!blob) return std::nullopt;
   const auto& seg = frame->segmentation;
-  const bool clipped = (blob->min_px.array() <= 0).any() || blob->max_px.x() >= seg.width - 1 || blob->max_px.y() >= seg.height - 1;
-  return tasks::FireInImage{blob->centroid, static_cast<std::size_t>(blob->area), frame->stamp, clipped};
+  return tasks::FireInImage{blob->centroid, static_cast<std::size_t>(blob->area), frame->stamp,
+                            seg.cutLeft(*blob), seg.cutRight(*blob), seg.cutTop(*blob), seg.cutBottom(*blob)};
 }
 
 std::optional<tasks::LockOnZone> FirePerceptionNode::lockOnZone(const std::string& mount, const Eigen::Vector3d& target_map) const {

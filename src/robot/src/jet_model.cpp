@@ -90,6 +90,7 @@ void FireOnboardConfig::visit(ParamVisitor& v) {
   v.group("nozzle", nozzle, "the water nozzle and jet model");
   v.group("compute", compute, "onboard time of one thermal frame");
   v.group("perception", perception, "segmentation, ranging and fire tracks");
+  v.group("blanket", blanket, "the blanket manoeuvre and the gripper's mounting (UAVs)");
   for (std::size_t i = 0; i < cameras.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
       v.check(cameras[i].name != cameras[j].name, "cameras", "two cameras are named '" + cameras[i].name + "'");

@@ -81,7 +81,7 @@ struct OnboardStack::Tasks {
       extinguish.add(tasks::ExtinguishVariant::UavFacadeWater, *behaviours.back());
       behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, tasks::UavIndoorParams{}));
       extinguish.add(tasks::ExtinguishVariant::UavIndoorWater, *behaviours.back());
-      behaviours.push_back(std::make_unique<tasks::UavBlanketBehaviour>(platform, perception, ext));
+      behaviours.push_back(std::make_unique<tasks::UavBlanketBehaviour>(platform, perception, ext, c.fire.blanket));
       extinguish.add(tasks::ExtinguishVariant::UavBlanket, *behaviours.back());
     }
     auto observe = [&bus, robot](auto& server, const char* task) {

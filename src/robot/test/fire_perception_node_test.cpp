@@ -24,7 +24,8 @@ void expectRobotTopicsOnly(const comm::InProcessNetwork& net, const std::string&
   EXPECT_FALSE(topics.empty()) << host;
   for (const auto& t : topics) {
     EXPECT_NE(t.rfind("/sim/", 0), 0u) << host << " subscribes to the simulator's " << t;
-    EXPECT_EQ(t.rfind(robot + "/", 0), 0u) << host << " subscribes to " << t << ", not one of " << robot << "'s topics";
+    // Its own topics, or what the station relays to the team (the platform reads the mean wind).
+    EXPECT_TRUE(t.rfind(robot + "/", 0) == 0 || t.rfind("team/", 0) == 0) << host << " subscribes to " << t << ", not one of " << robot << "'s topics";
   }
   for (const auto& t : must_have) EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end()) << host << " misses " << t;
 }

@@ -205,6 +205,23 @@ void Simulation::scheduleEvery(Duration period, Duration phase, std::function<vo
   comm::scheduleEvery(*network_, "sim", network_->now() + phase, period, std::move(fn));
 }
 
+void Simulation::readAnemometer(double dt) {
+  // The mast feels the mean wind and a gust of its own (the same Ornstein-Uhlenbeck statistics as
+  // the robots', an independent draw), read with the sensor's noise.
+  const WindSpec& wind = scenario_.spec.wind;
+  auto rng = random_.child("anemometer").at(mast_readings_++);
+  const double decay = std::exp(-dt / wind.gust_time_constant_s);
+  const double kick = wind.gust_stddev * std::sqrt(1 - decay * decay);
+  msgs::Wind m;
+  m.header = {network_->now(), "map"};
+  for (int k = 0; k < 3; ++k) {
+    mast_gust_[k] = decay * mast_gust_[k] + kick * rng.normal() * (k == 2 ? 0.3 : 1.0);
+    m.velocity[k] = wind.mean[k] + mast_gust_[k] + wind.anemometer_noise_m_s * rng.normal();
+  }
+  m.variance = wind.gust_stddev * wind.gust_stddev + wind.anemometer_noise_m_s * wind.anemometer_noise_m_s;
+  mast_bus_->publish("station/wind", std::move(m));
+}
+
 void Simulation::start() {
   const Duration dt = secondsToDuration(1.0 / scenario_.spec.physics_rate_hz);
   scheduleEvery(dt, dt, [this, dt] { physicsStep(toSeconds(dt)); });
@@ -214,6 +231,10 @@ void Simulation::start() {
         Robot* r = rp.get();
         network_->schedule("sim", Time{} + secondsToDuration(reset_spec.time_s), [this, r] { reset(*r); });
       }
+  if (const double rate = scenario_.spec.wind.anemometer_rate_hz; rate > 0) {
+    mast_bus_ = std::make_unique<comm::Bus>(*network_, "station_mast");
+    scheduleEvery(secondsToDuration(1.0 / rate), secondsToDuration(1.0 / rate), [this, rate] { readAnemometer(1.0 / rate); });
+  }
   for (auto& rp : robots_) {
     Robot* r = rp.get();
     // Sensors of different robots fire a little apart, as unsynchronised hardware does.

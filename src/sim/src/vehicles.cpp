@@ -35,7 +35,10 @@ void UavDynamics::takeOff() {
 }
 
 void UavDynamics::land() {
-  if (mode_ == Mode::Flying || mode_ == Mode::TakingOff) mode_ = Mode::Landing;
+  if (mode_ == Mode::Flying || mode_ == Mode::TakingOff) {
+    mode_ = Mode::Landing;
+    landing_at_ = position_.head<2>();
+  }
 }
 
 void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) {
@@ -53,6 +56,7 @@ void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) 
     target_yaw_rate = 0;
   } else if (mode_ == Mode::Landing) {
     target = {0, 0, -params_.landing_speed};
+    target.head<2>() = params_.landing_hold_gain_1_s * (landing_at_ - position_.head<2>());
     target_yaw_rate = 0;
   }
   const Eigen::Vector3d before = velocity_;

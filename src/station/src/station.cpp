@@ -17,6 +17,7 @@ void StationParams::visit(ParamVisitor& v) {
   v.value("brake_earlier_uav", brake_earlier_uav, "hover the earlier UAV of a held pair while they are within the hold distance");
   v.value("takeoff_clear_height_m", takeoff_clear_height_m, "height at which a UAV out of the zone frees it [m]", positive<double>());
   v.value("relay_hz", relay_hz, "team state relay rate [Hz]", positive<double>());
+  v.value("wind_window_s", wind_window_s, "anemometer readings averaged over [s]", positive<double>());
   v.value("supervise_hz", supervise_hz, "launch and separation checks per second [Hz]", positive<double>());
   v.value("stale_s", stale_s, "a robot's state older than this is not used [s]", positive<double>());
   v.value("resend_s", resend_s, "unanswered goals and go orders are sent again after [s]", positive<double>());
@@ -51,6 +52,10 @@ Station::Station(comm::Bus& bus, std::vector<StationRobot> robots, StationParams
     }));
     robots_.push_back(std::move(t));
   }
+  subscriptions_.push_back(bus.subscribe<msgs::Wind>("station/wind", [this](const msgs::Wind& w) {
+    wind_.push_back(w);
+    while (!wind_.empty() && (w.header.stamp - wind_.front().header.stamp).count() * 1e-9 > params_.wind_window_s) wind_.pop_front();
+  }));
 }
 
 Station::~Station() { *alive_ = false; }
@@ -361,6 +366,9 @@ void Station::relay() {
   for (const auto& [name, s] : states_)
     if (fresh(name)) team.robots.push_back(s);
   for (const auto& [key, f] : fires_) team.fires.push_back(f);
+  for (const auto& w : wind_) team.wind += w.velocity;
+  team.wind_samples = static_cast<int>(wind_.size());
+  if (!wind_.empty()) team.wind /= static_cast<double>(wind_.size());
   bus_->publish("team/state", std::move(team));
 }
 

@@ -11,16 +11,28 @@ namespace brigade::tasks {
 
 namespace {
 double clampAbs(double v, double limit) { return std::clamp(v, -limit, limit); }
-}  // namespace
 
-Eigen::Vector3d PiServo::operator()(const Eigen::Vector3d& error, double dt) {
-  Eigen::Vector3d out;
-  for (int k = 0; k < 3; ++k) {
-    if (ki > 0) integral[k] = clampAbs(integral[k] + error[k] * std::clamp(dt, 0.0, 0.5), limit / ki);
-    out[k] = clampAbs(kp * error[k] + ki * integral[k], limit);
-  }
-  return out;
+/// Moves `target` towards where the frame placed the fire, per level body axis: u runs along
+/// body -y in both cameras, v along body -x (nadir) or -z (front). Along an image axis the border
+/// cuts, the fire's centre lies past the seen centroid, so the seen place only bounds it: the
+/// target moves out to it, never back in. At 2.3 m a facade plate fills most of the front
+/// image and is nearly always cut; keeping the goal's estimate then left grand seed 1's jet
+/// 0.5 m off the fire, which sat at the border for the whole attack.
+void followSeenFire(Eigen::Vector3d& target, const Eigen::Vector3d& seen, const FireInImage& fire, const Pose3& level, int v_axis) {
+  const Eigen::Vector3d s = level.inverse() * seen;
+  Eigen::Vector3d t = level.inverse() * target;
+  // `low`: the border at the axis's low pixels (left, top), which lies towards body +axis.
+  auto follow = [&](int axis, bool low, bool high) {
+    if (low && high) return;  // cut at both: nothing on this axis
+    if (low) t[axis] = std::max(t[axis], s[axis]);
+    else if (high) t[axis] = std::min(t[axis], s[axis]);
+    else t[axis] = s[axis];
+  };
+  follow(1, fire.cut_left, fire.cut_right);
+  follow(v_axis, fire.cut_top, fire.cut_bottom);
+  target = level * t;
 }
+}  // namespace
 
 Eigen::Vector3d squareManoeuvre(double elapsed_s, double speed, double leg_s, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   // Half a leg first so the square is centred on the starting point: +a/2, +b, -a, -b, +a/2.
@@ -200,15 +212,18 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   // The attack distance the approach left us at, held while the servo works across the wall.
   standoff_m_ = std::clamp((yawOnly(platform_.state().pose).inverse() * target_).x(), facade_.min_standoff_m,
                            std::max(facade_.min_standoff_m, facade_.max_standoff_m));
-  metric_servo_ = PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s};
+  metric_servo_ = control::PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s};
+  standoff_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.standoff_max_speed_m_s};
+  confirm_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.position_max_speed_m_s};
+  confirm_ref_.reset();
   last_step_ = last_in_reach_ = now;
   seen_from_.reset();
 }
 
-double UavWaterBehaviour::standoffHold() const {
+double UavWaterBehaviour::standoffHold(double dt) {
   // Gusts push the UAV towards the wall too: the body x servo keeps the attack distance.
   const double ahead = (yawOnly(platform_.state().pose).inverse() * target_).x();
-  return clampAbs(facade_.standoff_gain_1_s * (ahead - standoff_m_), facade_.standoff_max_speed_m_s);
+  return standoff_servo_(Eigen::Vector3d(ahead - standoff_m_, 0, 0), dt).x();
 }
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
@@ -223,10 +238,10 @@ void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_r
 TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
   const auto fire = view_.fire("front", target_);
   feedback.fire_in_view = fire.has_value();
-  // The target follows the fire as it is seen, so its blob is still the one asked for when the
-  // goal's estimate was off by more than the blob gate.
-  if (fire && !fire->clipped)
-    if (const auto seen = view_.fireSeenInMap("front", target_)) target_ = *seen;
+  // The target follows the fire as it is seen (along the image axes the border does not cut), so
+  // its blob is still the one asked for when the goal's estimate was off by more than the gate.
+  if (fire)
+    if (const auto seen = view_.fireSeenInMap("front", target_)) followSeenFire(target_, *seen, *fire, yawOnly(platform_.state().pose), 2);
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
@@ -246,8 +261,13 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
         command(now, Eigen::Vector3d::Zero(), rate);
         if (t > 8 * s) return result.message = "uav_indoor_water: no fire seen while turning", TaskStep::Aborted;
       } else {
-        command(now, squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()) +
-                         Eigen::Vector3d(standoffHold(), 0, 0), 0);
+        // Across the wall (body y, z) the square's reference advances with its velocity and the
+        // servo holds it; the attack distance (body x) has its own hold.
+        const Pose3 level = yawOnly(platform_.state().pose);
+        const Eigen::Vector3d feed = squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
+        confirm_ref_ = confirm_ref_ ? Eigen::Vector3d(*confirm_ref_ + level.linear() * feed * dt) : level.translation();
+        const Eigen::Vector3d hold = confirm_servo_(level.linear().transpose() * (*confirm_ref_ - level.translation()), dt);
+        command(now, Eigen::Vector3d(standoffHold(dt), feed.y() + hold.y(), feed.z() + hold.z()), 0);
         if (t > 8 * facade_.confirm_leg_s) return result.message = "uav_facade_water: no fire seen during the square manoeuvre", TaskStep::Aborted;
       }
       return TaskStep::Running;
@@ -265,7 +285,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     if (fire) last_seen_ = now;
     last_in_reach_ = now;
     const Eigen::Vector3d v = metric_servo_(-*miss, dt);
-    command(now, Eigen::Vector3d(standoffHold(), v.y(), v.z()), 0);
+    command(now, Eigen::Vector3d(standoffHold(dt), v.y(), v.z()), 0);
     const bool on = fire && miss->norm() < facade_.pump_tolerance_m;
     locked_ = on ? locked_ + 1 : 0;
     if (phase_ == Phase::Centre && locked_ >= lock_frames) {
@@ -288,7 +308,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       const Pose3 level = yawOnly(platform_.state().pose);
       const double k = facade_.standoff_gain_1_s, limit = is_indoor_ ? indoor_.max_climb_m_s : facade_.max_speed_m_s;
       const Eigen::Vector3d off = level.linear().transpose() * (*seen_from_ - level.translation());
-      back = Eigen::Vector3d(is_indoor_ ? clampAbs(k * off.x(), limit) : standoffHold(), clampAbs(k * off.y(), limit), clampAbs(k * off.z(), limit));
+      back = Eigen::Vector3d(is_indoor_ ? clampAbs(k * off.x(), limit) : standoffHold(dt), clampAbs(k * off.y(), limit), clampAbs(k * off.z(), limit));
     }
     command(now, back, 0);
     ext_.pump(false);
@@ -306,7 +326,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     // Pushed out of the jet's reach (a gust): the attack-distance hold brings it back for a while.
     ext_.pump(false);
     locked_ = 0;
-    command(now, Eigen::Vector3d(is_indoor_ ? 0.0 : standoffHold(), 0, 0), 0);
+    command(now, Eigen::Vector3d(is_indoor_ ? 0.0 : standoffHold(dt), 0, 0), 0);
     if (toSeconds(now - last_in_reach_) <= (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) return TaskStep::Running;
     result.message = std::string(name) + ": the fire is out of the jet's reach from here";
     return TaskStep::Aborted;
@@ -319,7 +339,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
             clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
   } else {
     // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).
-    command(now, Eigen::Vector3d(standoffHold(), clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
+    command(now, Eigen::Vector3d(standoffHold(dt), clampAbs(facade_.gain_m_s_per_px * e.x(), facade_.max_speed_m_s), clampAbs(facade_.gain_m_s_per_px * e.y(), facade_.max_speed_m_s)), 0);
   }
   locked_ = zone->contains(fire->pixel) ? locked_ + 1 : 0;
   if (phase_ == Phase::Centre && locked_ >= lock_frames) {
@@ -354,7 +374,7 @@ void UavBlanketBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   seen_during_pass_ = false;
   passes_ = 1;
   placing_ = false;
-  servo_ = PiServo{p_.position_gain_1_s, p_.position_gain_1_s * p_.integral_1_s, p_.max_speed_m_s};
+  servo_ = control::PiServo{p_.position_gain_1_s, p_.position_gain_1_s * p_.integral_1_s, p_.max_speed_m_s};
   last_step_ = now;
 }
 
@@ -373,25 +393,40 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   auto next = [&](Phase p) {
     phase_ = p;
     phase_start_ = now;
+    along_ref_.reset();
   };
   // Nadir image: the top (v < cy) is ahead (+x), the left (u < cx) is +y.
   // The target starts at the goal's estimate and follows the fire as the frames place it in the
   // map: the estimate can be a metre off, and from the release height a metre is out of the nadir
   // camera's view, where the target's blob is lost. Out of view (a gust) the servo holds the UAV
-  // over the target; a blob cut by the image border (its centroid pulled towards the UAV) leaves
-  // it where it is.
+  // over the target; along an image axis the border cuts (the centroid pulled towards the UAV)
+  // the target stays where it is.
   const Pose3 level = yawOnly(platform_.state().pose);
   const auto seen = fire ? view_.fireSeenInMap("nadir", target_) : std::nullopt;
-  if (seen && !fire->clipped) target_.head<2>() = seen->head<2>();
+  if (seen) followSeenFire(target_, Eigen::Vector3d(seen->x(), seen->y(), target_.z()), *fire, level, 0);
   if (seen) placing_ = true;
   const Eigen::Vector3d offset = level.linear().transpose() * (target_ - level.translation());
+  // The fire from where the sheet hangs: what the pass and the drop are about.
+  // The fire from where the sheet hangs: what the pass and the drop are about. With the station's
+  // wind the sheet is aimed upwind of the fire by the drift its fall will add.
+  Eigen::Vector3d from_sheet = offset - p_.gripper_offset;
+  if (const auto& wind = platform_.state().wind; wind && p_.wind_drift_s > 0)
+    from_sheet -= level.linear().transpose() * Eigen::Vector3d(p_.wind_drift_s * wind->x(), p_.wind_drift_s * wind->y(), 0);
   const bool placed = seen.has_value() || !fire;  // a view that cannot place frames: the pixel servo
-  // Over the fire (confirm to descend) the servo runs on both axes; passing, only across.
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
-  const bool across_only = phase_ == Phase::BackOff || phase_ == Phase::Unrolled || phase_ == Phase::Pass || phase_ == Phase::Climb;
-  if (across_only) servo_.integral.x() = 0;
-  const Eigen::Vector3d pi = placed ? servo_(Eigen::Vector3d(across_only ? 0.0 : offset.x(), offset.y(), 0), dt) : Eigen::Vector3d::Zero();
+  const bool along_pass = phase_ == Phase::BackOff || phase_ == Phase::Unrolled || phase_ == Phase::Pass;
+  double along_error = 0;  // how far the sheet is behind the pass's schedule
+  if (along_pass && placed) {
+    const double rate = phase_ == Phase::BackOff ? p_.pass_speed_m_s : phase_ == Phase::Pass ? -p_.pass_speed_m_s : 0.0;
+    along_ref_ = along_ref_ ? *along_ref_ + rate * dt : from_sheet.x();
+    along_error = from_sheet.x() - *along_ref_;
+  }
+  // Over the fire (confirm to descend) the servo centres the body; backing off and passing it
+  // keeps the sheet on the pass line and on schedule.
+  const Eigen::Vector3d pi = !placed || phase_ == Phase::Climb ? Eigen::Vector3d::Zero()
+                             : along_pass ? servo_(Eigen::Vector3d(along_error, from_sheet.y(), 0), dt)
+                                          : servo_(Eigen::Vector3d(offset.x(), offset.y(), 0), dt);
   const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
   // The velocity that centres the UAV over the fire, and whether it is centred.
   auto centring = [&]() -> std::pair<Eigen::Vector3d, bool> {
@@ -436,8 +471,8 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
     case Phase::BackOff:
       // Backwards until the fire is back_off_m ahead (a pixel servo: until it leaves the image
       // over the top edge), then unroll; across and in height the servo holds the line over it.
-      if (placed ? offset.x() < p_.back_off_m : fire.has_value()) {
-        command(now, Eigen::Vector3d(-p_.pass_speed_m_s, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      if (placed ? from_sheet.x() < p_.back_off_m : fire.has_value()) {
+        command(now, Eigen::Vector3d(-p_.pass_speed_m_s + pi.x(), pi.y(), clampAbs(dz, p_.max_speed_m_s)));
         return TaskStep::Running;
       }
       command(now, Eigen::Vector3d::Zero());
@@ -446,21 +481,21 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
       return TaskStep::Running;
     case Phase::Unrolled:
       // A moment for the blanket to hang, then forward over the fire.
-      command(now, Eigen::Vector3d(0, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      command(now, Eigen::Vector3d(pi.x(), pi.y(), clampAbs(dz, p_.max_speed_m_s)));
       if (t > 1.0) next(Phase::Pass);
       return TaskStep::Running;
     case Phase::Pass:
-      command(now, Eigen::Vector3d(p_.pass_speed_m_s, placed ? pi.y() : 0.0, clampAbs(dz, p_.max_speed_m_s)));
+      command(now, Eigen::Vector3d(p_.pass_speed_m_s + pi.x(), pi.y(), clampAbs(dz, p_.max_speed_m_s)));
       if (fire) seen_during_pass_ = true;
       // Placed in the map, the release waits for the fire to be drop_ahead_m ahead (the sheet keeps
       // the pass speed as it falls); a pixel servo releases once the fire has passed out of view.
       // Off to the side at the release point (a gust): back off and pass again, a few times.
-      if (placed && offset.x() <= p_.drop_ahead_m && std::abs(offset.y()) > p_.drop_tolerance_m && passes_ < p_.max_passes) {
+      if (placed && from_sheet.x() <= p_.drop_ahead_m && std::abs(from_sheet.y()) > p_.drop_tolerance_m && passes_ < p_.max_passes) {
         ++passes_;
         next(Phase::BackOff);
         return TaskStep::Running;
       }
-      if (placed ? offset.x() <= p_.drop_ahead_m : seen_during_pass_ && !fire) {
+      if (placed ? from_sheet.x() <= p_.drop_ahead_m : seen_during_pass_ && !fire) {
         ext_.magnets(msgs::MagnetCommand::Group::Dropping, false);
         next(Phase::Climb);
       } else if (t > 20) {

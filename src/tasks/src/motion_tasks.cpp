@@ -156,6 +156,7 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   travelled_ = 0;
   local_failures_ = 0;
   arrived_.reset();
+  hold_servo_ = control::PiServo{params_.yaw_hold_gain_1_s, params_.yaw_hold_gain_1_s * params_.yaw_hold_integral_1_s, params_.yaw_hold_speed_m_s};
   // Results of re-plans for the previous goal are dropped when they arrive.
   ++local_state_->generation;
   local_state_->in_flight = false;
@@ -244,8 +245,7 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
         // Hold the goal (not the tracker's pull along the path, which faces the travel) and turn.
         const control::UavTrackerParams& tp = uav_.params();
         msgs::VelocityCommand c = stopCommand(now);
-        c.linear = tp.gain_1_s * (target_ - p);
-        if (c.linear.norm() > params_.yaw_hold_speed_m_s) c.linear *= params_.yaw_hold_speed_m_s / c.linear.norm();
+        c.linear = hold_servo_(target_ - p, dt);
         c.yaw_rate = std::clamp(tp.yaw_gain * angleDifference(*goal_.yaw, yawOf(s.pose)), -tp.max_yaw_rate_rad_s, tp.max_yaw_rate_rad_s);
         platform_.sendVelocity(c);
         return TaskStep::Running;

@@ -25,6 +25,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
   double pan = 0, tilt = 0;
   msgs::PanTiltCommand pt;
   Time now;
+  Eigen::Vector3d drift = Eigen::Vector3d::Zero();  ///< a steady gust the autopilot lets through [m/s]
 
   // Platform
   bool isUav() const override { return uav; }
@@ -109,7 +110,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
     now += secondsToDuration(dt);
     Eigen::Vector3d v = cmd.linear;
     if (cmd.header.frame_id == "base_link") v = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * v;
-    if (uav) position += v * dt;
+    if (uav) position += (v + drift) * dt;
     yaw += cmd.yaw_rate * dt;
     if (pt.mode == msgs::PanTiltCommand::Mode::Velocity) {
       pan += pt.pan * dt;
@@ -210,16 +211,25 @@ struct PlacingWorld : World {
   double clip_bias_m = 0.0;  ///< how far a clipped blob's centroid places the fire towards the UAV
   std::optional<FireInImage> fire(const std::string& camera, const std::optional<Eigen::Vector3d>& target) const override {
     auto f = World::fire(camera, target);
-    if (f) f->clipped = (f->pixel - Eigen::Vector2d(160, 120)).cwiseAbs().maxCoeff() > 90;
+    if (f) {
+      f->cut_left = f->pixel.x() < 160 - 90;
+      f->cut_right = f->pixel.x() > 160 + 90;
+      f->cut_top = f->pixel.y() < 120 - 90;
+      f->cut_bottom = f->pixel.y() > 120 + 90;
+    }
     return f;
   }
   std::optional<Eigen::Vector3d> fireSeenInMap(const std::string& camera, const Eigen::Vector3d& target) const override {
     const auto f = fire(camera, target);
     if (!f) return std::nullopt;
-    if (!f->clipped) return fire_at;
+    if (!f->clipped()) return fire_at;
+    // Nadir view, yaw 0: u runs along y, v along x; the bias is along the cut axes only.
     Eigen::Vector3d towards = position - fire_at;
     towards.z() = 0;
-    return fire_at + clip_bias_m * towards.normalized();
+    towards = clip_bias_m * towards.normalized();
+    if (!f->cut_left && !f->cut_right) towards.y() = 0;
+    if (!f->cut_top && !f->cut_bottom) towards.x() = 0;
+    return fire_at + towards;
   }
 };
 
@@ -239,19 +249,34 @@ TEST(Extinguish, BlanketFollowsTheFireItSeesNotTheGoalsEstimateNorClippedBlobs) 
   const BlanketParams p;
   EXPECT_NEAR(w.magnet_positions[1].x(), w.fire_at.x() - p.drop_ahead_m, 0.1);
   EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), p.drop_tolerance_m);
+  // A gripper 0.3 m aft: the sheet, not the body, is drop_ahead_m short of the fire at the drop.
+  PlacingWorld aft;
+  aft.fire_at = w.fire_at;
+  aft.position = Eigen::Vector3d(0.8, -0.6, 3.5);
+  aft.clip_bias_m = 0.4;
+  BlanketParams mounted;
+  mounted.gripper_offset = Eigen::Vector3d(-0.3, 0.0, -0.4);
+  UavBlanketBehaviour b2(aft, aft, aft, mounted);
+  EXPECT_EQ(run(b2, aft, {ExtinguishVariant::UavBlanket, estimate}, 120, r), TaskStep::Succeeded) << r.message;
+  ASSERT_EQ(aft.magnet_log.size(), 2u);
+  EXPECT_NEAR(aft.magnet_positions[1].x() + mounted.gripper_offset.x(), aft.fire_at.x() - p.drop_ahead_m, 0.1);
 }
 
-TEST(Extinguish, PiServoTakesOutASteadyGustThatAProportionalServoLeavesAsAnOffset) {
-  // x' = u + d with a steady push d (a slow gust): P leaves d / kp; PI takes it out.
-  auto offset_after = [](double ki) {
-    PiServo servo{1.5, ki, 1.0};
-    double x = 0;
-    const double d = 0.45, dt = 0.05;
-    for (int i = 0; i < 400; ++i) x += (servo(Eigen::Vector3d(-x, 0, 0), dt).x() + d) * dt;
-    return x;
-  };
-  EXPECT_NEAR(offset_after(0.0), 0.45 / 1.5, 0.01);
-  EXPECT_LT(std::abs(offset_after(0.75)), 0.01);
+TEST(Extinguish, BlanketPassKeepsItsScheduleAgainstAGustStrongerThanThePassSpeed) {
+  // 0.6 m/s against the pass (trial1 seed 6: an open-loop 0.5 m/s pass went backwards for 20 s
+  // and dropped the sheet 1.7 m off) and 0.2 m/s across it.
+  PlacingWorld w;
+  w.fire_at = Eigen::Vector3d(1.0, -0.5, 0.0);
+  w.position = Eigen::Vector3d(0.8, -0.6, 3.5);
+  w.drift = Eigen::Vector3d(-0.6, 0.2, 0.0);
+  UavBlanketBehaviour b(w, w, w);
+  FireExtinguishResult r;
+  EXPECT_EQ(run(b, w, {ExtinguishVariant::UavBlanket, w.fire_at}, 120, r), TaskStep::Succeeded) << r.message;
+  ASSERT_EQ(w.magnet_log.size(), 2u);
+  const BlanketParams p;
+  EXPECT_NEAR(w.magnet_positions[1].x(), w.fire_at.x() - p.drop_ahead_m, 0.1);
+  EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), p.drop_tolerance_m);
+  EXPECT_EQ(r.message.find("dropped anyway"), std::string::npos) << r.message;
 }
 
 TEST(Extinguish, UgvSightsAimsCalibratesOnTheWetSpotAndPumpsItsAllotment) {
@@ -293,6 +318,62 @@ TEST(Extinguish, UgvSightsAimsCalibratesOnTheWetSpotAndPumpsItsAllotment) {
   empty.water = 0;
   UgvWaterBehaviour dry(empty, empty);
   EXPECT_NE(dry.check({ExtinguishVariant::UgvWater, w.fire_at}).find("empty"), std::string::npos);
+}
+
+// A facade view with a jet model: the jet goes straight along body x from the body's centre; the
+// plate fills the image's height, so the blob is always cut at the top, and at the side too when
+// the fire is off to it; a cut blob's centroid places the fire `clip_bias_m` inwards.
+struct JetWorld : World {
+  double clip_bias_m = 0.25;
+  Eigen::Vector3d body(const Eigen::Vector3d& p) const {
+    return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * (p - position);
+  }
+  std::optional<FireInImage> fire(const std::string& camera, const std::optional<Eigen::Vector3d>& target) const override {
+    auto f = World::fire(camera, target);
+    if (f) {
+      f->cut_top = true;
+      f->cut_left = f->pixel.x() < 60;
+      f->cut_right = f->pixel.x() > 260;
+    }
+    return f;
+  }
+  std::optional<Eigen::Vector3d> fireSeenInMap(const std::string& camera, const Eigen::Vector3d& target) const override {
+    const auto f = fire(camera, target);
+    if (!f) return std::nullopt;
+    Eigen::Vector3d seen = fire_at;  // yaw 0: body y is world y
+    seen.z() -= clip_bias_m;         // cut at the top: placed lower
+    if (f->cut_left) seen.y() -= clip_bias_m;
+    if (f->cut_right) seen.y() += clip_bias_m;
+    return seen;
+  }
+  std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d& target) const override {
+    const Eigen::Vector3d t = body(target);
+    return Eigen::Vector3d(0, -t.y(), -t.z());
+  }
+  double trueMiss() const {
+    const Eigen::Vector3d t = body(fire_at);
+    return std::hypot(t.y(), t.z());
+  }
+};
+
+TEST(Extinguish, FacadeAimCorrectsAGoalEstimateOffToTheSideThoughTheBlobIsAlwaysCut) {
+  // The goal's estimate is 0.5 m to the left and 0.1 m low: aimed there, the fire sits at the
+  // image's right border, cut, its centroid pulled inwards; the seen place still bounds the fire.
+  JetWorld w;
+  w.fire_at = Eigen::Vector3d(2.4, 0.0, 3.0);
+  w.position = Eigen::Vector3d(0, 0.5, 2.9);
+  UavServoParams p;
+  p.eject_s = 20;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  double pumped_on = 0, pumped_off = 0;
+  const Eigen::Vector3d estimate = w.fire_at + Eigen::Vector3d(0, 0.5, -0.1);
+  const TaskStep s = run(b, w, {ExtinguishVariant::UavFacadeWater, estimate}, 60, r, [&] {
+    if (w.pump_on) (w.trueMiss() < p.pump_tolerance_m + 0.03 ? pumped_on : pumped_off) += 0.05;
+  });
+  EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_GT(pumped_on, 10.0);  // most of the 20 s, on the fire (the top cut leaves its height to the estimate)
+  EXPECT_LT(pumped_off, 0.5);
 }
 
 TEST(Extinguish, PumpStopsWhenTheFireLeavesTheZoneAndResumesWhenBack) {

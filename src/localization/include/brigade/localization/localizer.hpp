@@ -44,6 +44,10 @@ struct PreparedScan {
 /// rest with roll/pitch (the paper's one rotation per update).
 PreparedScan prepareScan(const msgs::PointCloud& cloud, double roll, double pitch, const LocalizerParams& p,
                          const std::string& robot_frame = "base_link");
+/// The same, but a scan with no point in range (or none at all) gives an empty result instead
+/// of an error: the filter's step predicts only then, as one such scan must not end a robot.
+PreparedScan prepareScanOrEmpty(const msgs::PointCloud& cloud, double roll, double pitch, const LocalizerParams& p,
+                                const std::string& robot_frame = "base_link");
 
 /// What one step of the filter receives. Optional sensors are absent when not available.
 struct StepInput {
@@ -72,6 +76,7 @@ struct StepReport {
   bool gps_used = false;
   bool gps_rejected = false;   ///< a fix arrived and the gate refused it
   bool relocalized = false;    ///< lost: particles spread over the map again
+  bool scan_empty = false;     ///< no scan point in range: predicted only
 };
 
 class Localizer {

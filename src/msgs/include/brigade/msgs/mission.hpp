@@ -55,6 +55,10 @@ struct TeamState {
   Header header;
   std::vector<RobotState> robots;
   std::vector<FireDetection> fires;
+  /// The station anemometer's mean over its window (the gusts averaged out), map axes [m/s];
+  /// `wind_samples` 0: no anemometer.
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();
+  int wind_samples = 0;
 };
 
 /// Re-tasking (station -> team, on "team/fire_offer"): a fire no robot's mission goes for,

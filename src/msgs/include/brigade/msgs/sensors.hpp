@@ -78,6 +78,14 @@ struct Imu {
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  ///< m/s^2, body frame
 };
 
+/// The control station's anemometer (a weather mast by the take-off zone): the air's velocity,
+/// where it blows to, in the map frame's axes (ENU) [m/s].
+struct Wind {
+  Header header;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double variance = 0;  ///< per horizontal axis, of this one reading [m^2/s^2]
+};
+
 /// Height above the ground below the robot (laser or radar altimeter).
 struct Altitude {
   Header header;

@@ -86,6 +86,13 @@ struct Segmentation {
   std::vector<FireBlob> blobs;        ///< largest first; ties by position, so the order is fixed
 
   std::int32_t labelAt(int u, int v) const { return labels[static_cast<std::size_t>(v) * width + u]; }
+  /// Whether the blob touches the left, right, top or bottom image border, or any: part of it
+  /// may lie outside, its centroid pulled inwards along that axis.
+  bool cutLeft(const FireBlob& b) const { return b.min_px.x() <= 0; }
+  bool cutRight(const FireBlob& b) const { return b.max_px.x() >= width - 1; }
+  bool cutTop(const FireBlob& b) const { return b.min_px.y() <= 0; }
+  bool cutBottom(const FireBlob& b) const { return b.max_px.y() >= height - 1; }
+  bool clipped(const FireBlob& b) const { return cutLeft(b) || cutRight(b) || cutTop(b) || cutBottom(b); }
 };
 
 /// Segments with the calibration's threshold. Throws brigade::Error when the image size is not

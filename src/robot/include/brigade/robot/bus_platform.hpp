@@ -44,6 +44,7 @@ class BusPlatform final : public tasks::Platform {
   BusPlatformParams params_;
   MapPoseHistory poses_;
   std::optional<msgs::FlightStatus> flight_;
+  std::optional<Eigen::Vector3d> wind_;  ///< from the team state the station relays
   const SeparationGuard* guard_ = nullptr;
   std::vector<comm::Subscription> subscriptions_;
 };

@@ -78,6 +78,7 @@ struct FireOnboardConfig {
   /// What one thermal frame's segmentation and ranging cost on the robot's computer.
   comm::ComputeLatency compute{.mean_ms = 4.0, .jitter_ms = 1.0, .min_ms = 1.5};
   perception::FirePerceptionParams perception;
+  tasks::BlanketParams blanket;  ///< the blanket manoeuvre and where the gripper holds the sheet (UAVs)
   const ThermalCameraConfig* byMount(const std::string& mount) const;
   void visit(ParamVisitor& v);
 };

@@ -92,11 +92,17 @@ struct WindSpec {
   /// Under a slab or roof (a UAV through a window, the UGV indoors) only this share of the gust
   /// reaches a vehicle: draughts through the openings, not the open-field wind.
   double sheltered_gust_fraction = 0.2;
+  /// The control station's anemometer: readings of the wind at the mast (the mean plus a gust of
+  /// its own, same statistics) with this noise per axis, published on "station/wind"; rate 0: none.
+  double anemometer_rate_hz = 1.0;
+  double anemometer_noise_m_s = 0.2;
   void visit(ParamVisitor& v) {
     v.value("mean", mean, "mean wind [m/s, ENU]");
     v.value("gust_stddev", gust_stddev, "gust standard deviation [m/s] (gusts reach about 3 sigma)", {.min = 0.0, .max = 10.0});
     v.value("gust_time_constant_s", gust_time_constant_s, "correlation time of gusts [s]", positive<double>());
     v.value("sheltered_gust_fraction", sheltered_gust_fraction, "share of the gust felt under a slab or roof", {.min = 0.0, .max = 1.0});
+    v.value("anemometer_rate_hz", anemometer_rate_hz, "station anemometer readings per second (0: none) [Hz]", {.min = 0.0, .max = 50.0});
+    v.value("anemometer_noise_m_s", anemometer_noise_m_s, "station anemometer noise per axis [m/s]", {.min = 0.0, .max = 5.0});
   }
 };
 

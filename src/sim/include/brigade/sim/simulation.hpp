@@ -120,6 +120,11 @@ class Simulation {
   std::vector<FireState> fire_state_;
   std::vector<ReleasedBlanket> released_;
   bool manual_mode_ = false;
+  /// The station's anemometer: its own bus (a mast wired to the station) and gust state.
+  std::unique_ptr<comm::Bus> mast_bus_;
+  Eigen::Vector3d mast_gust_ = Eigen::Vector3d::Zero();
+  std::uint64_t mast_readings_ = 0;
+  void readAnemometer(double dt);
 };
 
 }  // namespace brigade::sim

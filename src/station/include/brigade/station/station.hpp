@@ -20,6 +20,7 @@
 // (TeamState), <robot>/hold (HoldCommand), <robot>/mission/go (MissionCommand), team/fire_offer
 // (FireOffer); in <robot>/fire_bid (FireBid); the action <robot>/mission (MissionGoal).
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,6 +33,7 @@
 #include "brigade/comm/bus.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/msgs/mission.hpp"
+#include "brigade/msgs/sensors.hpp"
 
 namespace brigade::station {
 
@@ -57,6 +59,9 @@ struct StationParams {
   Eigen::Vector2d takeoff_min = Eigen::Vector2d::Zero(), takeoff_max = Eigen::Vector2d::Zero();
   double takeoff_clear_height_m = 2.0;  ///< a UAV this high and out of the zone frees it
   double relay_hz = 2.0;
+  /// The anemometer's readings are averaged over this long before they are relayed: the mean
+  /// wind (what carries a falling blanket) without the gusts.
+  double wind_window_s = 60.0;
   double supervise_hz = 5.0;
   double stale_s = 3.0;           ///< a robot's state older than this is not used
   double resend_s = 5.0;          ///< unanswered mission goals and go orders are sent again
@@ -150,6 +155,7 @@ class Station {
   std::vector<Tracked> robots_;  ///< in launch order
   std::map<std::string, msgs::RobotState> states_;
   std::map<std::pair<std::string, std::uint32_t>, msgs::FireDetection> fires_;
+  std::deque<msgs::Wind> wind_;  ///< the anemometer's readings within wind_window_s
   std::vector<Incident> incidents_;
   std::uint32_t next_offer_id_ = 0;
   std::size_t next_launch_ = 0;

@@ -27,6 +27,7 @@
 #include "brigade/core/params.hpp"
 #include "brigade/msgs/sensors.hpp"
 #include "brigade/tasks/fire_tasks.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/tasks/platform.hpp"
 
 namespace brigade::tasks {
@@ -36,7 +37,10 @@ struct FireInImage {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   std::size_t pixels = 0;
   Time stamp;
-  bool clipped = false;  ///< the blob touches the image border: its centroid is pulled inwards
+  /// The blob touches the image's left, right, top or bottom border: the fire may go on past it,
+  /// and along that image axis the centroid is pulled inwards.
+  bool cut_left = false, cut_right = false, cut_top = false, cut_bottom = false;
+  bool clipped() const { return cut_left || cut_right || cut_top || cut_bottom; }
 };
 
 /// The image area where the water hits. Not hand-set: the robot computes it from its jet model,
@@ -129,17 +133,6 @@ struct UgvWaterParams {
   }
 };
 
-/// A proportional-integral servo, per axis. The integral takes out the slow part of the gusts
-/// (seconds of correlation) that a proportional servo behind the autopilot's velocity lag leaves
-/// as a standing offset; it is clamped so that it alone never asks for more than `limit`.
-struct PiServo {
-  double kp = 1.0;
-  double ki = 0.0;
-  double limit = 1.0;
-  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
-  void reset() { integral.setZero(); }
-  Eigen::Vector3d operator()(const Eigen::Vector3d& error, double dt);
-};
 
 /// Shared by the UAV behaviours.
 struct UavServoParams {
@@ -155,7 +148,10 @@ struct UavServoParams {
   double position_gain_1_s = 4.0;
   double position_max_speed_m_s = 1.5;  ///< gusts push at up to about 1 m/s: a slower servo is carried off
   double pump_tolerance_m = 0.12;   ///< pumps with the miss under this (the opening is 0.3 m)
-  double standoff_gain_1_s = 0.8;   ///< facade: body x speed per metre off the attack distance
+  double standoff_gain_1_s = 1.5;   ///< facade: body x speed per metre off the attack distance
+  /// facade: integral over proportional gain of the attack-distance hold (trial1 seed 4: a 3.6 m/s
+  /// gust held for 4 s pushed a P-only hold into the wall) [1/s]
+  double standoff_integral_1_s = 0.5;
   double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
   double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
   double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
@@ -169,6 +165,7 @@ struct UavServoParams {
     v.value("standoff_max_speed_m_s", standoff_max_speed_m_s, "facade: speed limit of the attack-distance hold [m/s]", positive<double>());
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("standoff_gain_1_s", standoff_gain_1_s, "facade: body x speed per metre off the attack distance [1/s]", positive<double>());
+    v.value("standoff_integral_1_s", standoff_integral_1_s, "facade: integral over proportional gain of the attack-distance hold [1/s]", {.min = 0.0, .max = 10.0});
     v.value("min_standoff_m", min_standoff_m, "facade: closest attack distance held [m]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
     v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
@@ -215,6 +212,14 @@ struct BlanketParams {
   double lost_centring_s = 10.0;    ///< out of view this long while centring (over the estimate): ABORTED
   double lost_descending_s = 3.0;   ///< out of view this long while descending on the pixel servo: ABORTED
   double release_height_m = 2.0;    ///< above the fire
+  /// Where the sheet hangs from, in the body frame (the M600's gripper sits 0.3 m aft): the back
+  /// off, the pass line and the drop point are measured from it, not from the body's centre.
+  Eigen::Vector3d gripper_offset = Eigen::Vector3d::Zero();
+  /// How far the falling sheet drifts per m/s of the station's mean wind, as drop tests measure
+  /// it [s] (0: no correction): released upwind by this times the wind. A sheet takes up most of
+  /// the wind in its half-second fall; the M600's, released 2 m up, lands about 0.2 s x wind
+  /// downwind (trial1's 2.2 m/s mean wind: 0.45 m, half the 1 m disc's tolerance gone).
+  double wind_drift_s = 0.0;
   double pass_speed_m_s = 0.5;
   double back_off_m = 1.0;          ///< backs off until the fire is this far ahead (or out of view)
   /// Released with the fire this far ahead: the sheet keeps about the pass speed for its ~0.6 s fall.
@@ -235,6 +240,8 @@ struct BlanketParams {
     v.value("lost_centring_s", lost_centring_s, "fire out of view this long while centring aborts [s]", positive<double>());
     v.value("lost_descending_s", lost_descending_s, "fire out of view this long while descending aborts [s]", positive<double>());
     v.value("release_height_m", release_height_m, "height above the fire to release from [m]", positive<double>());
+    v.value("gripper_offset", gripper_offset, "where the blanket hangs from in the body frame, x forward [m]");
+    v.value("wind_drift_s", wind_drift_s, "sheet drift per m/s of mean wind while it falls (0: none) [s]", {.min = 0.0, .max = 2.0});
     v.value("pass_speed_m_s", pass_speed_m_s, "speed backing off and passing over the fire [m/s]", positive<double>());
     v.value("back_off_m", back_off_m, "back off until the fire is this far ahead, with the fire placed in the map [m]", positive<double>());
     v.value("drop_ahead_m", drop_ahead_m, "release with the fire this far ahead, with the fire placed in the map [m]", {.min = -2.0, .max = 2.0});
@@ -308,9 +315,15 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   int locked_ = 0;
   double water_start_ = 0;
   double standoff_m_ = 2.5;
-  double standoffHold() const;
+  control::PiServo standoff_servo_;
+  /// Facade confirmation: the square is flown as a moving reference (map frame) the servo holds,
+  /// not as open-loop velocities a gust adds to (grand seed 1 drifted 6 m along the wall).
+  control::PiServo confirm_servo_;
+  std::optional<Eigen::Vector3d> confirm_ref_;
+  /// Body x speed that holds the attack distance (the servo steps once per call: call it once a step).
+  double standoffHold(double dt);
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
-  PiServo metric_servo_;
+  control::PiServo metric_servo_;
   Time last_step_, last_in_reach_;
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
 };
@@ -338,7 +351,11 @@ class UavBlanketBehaviour final : public ExtinguishBehaviour {
   bool seen_during_pass_ = false;
   int passes_ = 1;
   bool placing_ = false;  ///< the view has placed the fire in the map in this attack
-  PiServo servo_;
+  /// Backing off and passing with the fire placed: where the fire should be ahead of the sheet
+  /// now, a reference moving at the pass speed, so the servo holds the schedule against gusts
+  /// (0.3 x a 2.5 m/s gust outruns a 0.5 m/s open-loop pass: trial1 seed 6 went backwards).
+  std::optional<double> along_ref_;
+  control::PiServo servo_;
   Time last_step_;
   Eigen::Vector2d image_centre_{160, 120};
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "brigade/comm/compute_stage.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/control/pure_pursuit.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/control/uav_tracker.hpp"
@@ -33,7 +34,11 @@ struct MotionTaskParams {
   /// place at the goal for at most yaw_timeout_s, then it succeeds anyway).
   double yaw_tolerance_rad = 0.15;
   double yaw_timeout_s = 10.0;
-  double yaw_hold_speed_m_s = 1.0;  ///< the pull back to the goal while turning there
+  /// The hold at the goal while turning there: a PI servo, as a P pull of 1 1/s let a 3.6 m/s
+  /// gust (0.3 x that gets through) carry an M600 1.1 m towards a facade (trial1 seed 4).
+  double yaw_hold_gain_1_s = 1.5;
+  double yaw_hold_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
+  double yaw_hold_speed_m_s = 1.5;
   void visit(ParamVisitor& v) {
     v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
     v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
@@ -42,6 +47,8 @@ struct MotionTaskParams {
     v.value("goal_free_radius_m", goal_free_radius_m, "how far a goal inside inflated space may move to free space [m]", {.min = 0.0, .max = 20.0});
     v.value("yaw_tolerance_rad", yaw_tolerance_rad, "a UAV goal's heading is reached within [rad]", {.min = 0.01, .max = 3.2});
     v.value("yaw_timeout_s", yaw_timeout_s, "longest turn in place at the goal [s]", {.min = 0.0, .max = 120.0});
+    v.value("yaw_hold_gain_1_s", yaw_hold_gain_1_s, "hold at the goal while turning: speed per metre off it [1/s]", positive<double>());
+    v.value("yaw_hold_integral_1_s", yaw_hold_integral_1_s, "hold at the goal while turning: integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
     v.value("yaw_hold_speed_m_s", yaw_hold_speed_m_s, "speed limit of the hold at the goal while turning [m/s]", positive<double>());
   }
 };
@@ -150,6 +157,7 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
   std::vector<Eigen::Vector3d> global_path_, tracked_;
   Time last_step_, last_progress_, next_local_;
   std::optional<Time> arrived_;  ///< when the position was reached (turning to the heading since)
+  control::PiServo hold_servo_;  ///< holds the goal while turning there
   double best_remaining_ = 0, travelled_ = 0;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   planning::LocalPlanner* local_ = nullptr;

@@ -2,6 +2,8 @@
 // What the motion tasks need from a robot: its localized state and its command outputs. The
 // robot module implements it over the Bus (localization in, R/cmd_vel and R/flight_mode out).
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include "brigade/core/time.hpp"
@@ -14,6 +16,8 @@ struct PlatformState {
   Time stamp;
   bool localized = false;  ///< a pose estimate is available and recent
   bool airborne = false;   ///< UAVs: flying (off the ground, autopilot in the air)
+  /// The mean wind the station's anemometer measured, map axes [m/s]; nothing without one.
+  std::optional<Eigen::Vector3d> wind;
 };
 
 class Platform {
