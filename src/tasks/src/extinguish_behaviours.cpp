@@ -216,6 +216,7 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   standoff_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.standoff_max_speed_m_s};
   confirm_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.position_max_speed_m_s};
   confirm_ref_.reset();
+  pumped_s_ = 0;
   last_step_ = last_in_reach_ = now;
   seen_from_.reset();
 }
@@ -273,7 +274,9 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       return TaskStep::Running;
     }
   }
-  if (phase_ == Phase::Eject && (toSeconds(now - phase_start_) >= (is_indoor_ ? indoor_.eject_s : facade_.eject_s) || ext_.waterLitres() <= 0)) {
+  const bool done = is_indoor_ ? toSeconds(now - phase_start_) >= indoor_.eject_s
+                               : pumped_s_ >= facade_.eject_s || toSeconds(now - phase_start_) >= facade_.max_attack_s;
+  if (phase_ == Phase::Eject && (done || ext_.waterLitres() <= 0)) {
     ext_.pump(false);
     command(now, Eigen::Vector3d::Zero(), 0);
     return TaskStep::Succeeded;
@@ -293,6 +296,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       phase_start_ = now;
     }
     ext_.pump(phase_ == Phase::Eject && on);
+    if (phase_ == Phase::Eject && on) pumped_s_ += dt;
     if (!fire && toSeconds(now - last_seen_) > facade_.lost_s) {
       ext_.pump(false);
       result.message = std::string(name) + ": the fire left the image";
@@ -349,6 +353,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   // While ejecting the pump runs whenever the fire is in the zone: gusts rarely leave it there
   // for lock_frames frames in a row again.
   ext_.pump(phase_ == Phase::Eject && locked_ >= 1);
+  if (phase_ == Phase::Eject && locked_ >= 1) pumped_s_ += dt;
   return TaskStep::Running;
 }
 

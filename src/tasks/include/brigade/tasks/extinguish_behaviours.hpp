@@ -140,7 +140,10 @@ struct UavServoParams {
   double max_speed_m_s = 0.6;
   double confirm_speed_m_s = 0.4;
   double confirm_leg_s = 3.0;       ///< one side of the square
+  /// The paper's 60 s, of pumping: the facade pumps only while the jet is on the fire, which
+  /// gusts make about a third of the time, so 60 s from the first lock left half the tank.
   double eject_s = 60;
+  double max_attack_s = 180;        ///< facade: from the first lock, pumping or not, at most this long
   double lost_s = 6.0;              ///< out of view (held where it was last seen) or reach this long: ABORTED
   int lock_frames = 3;
   double integral_1_s = 0.5;        ///< facade, servo in metres: integral over proportional gain (1 / integral time)
@@ -169,7 +172,8 @@ struct UavServoParams {
     v.value("min_standoff_m", min_standoff_m, "facade: closest attack distance held [m]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
     v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
-    v.value("eject_s", eject_s, "how long to pump [s]", positive<double>());
+    v.value("eject_s", eject_s, "how long to pump, the pump on [s]", positive<double>());
+    v.value("max_attack_s", max_attack_s, "facade: longest attack from the first lock [s]", positive<double>());
     v.value("lost_s", lost_s, "fire out of view this long while pumping aborts [s]", positive<double>());
     v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
   }
@@ -316,6 +320,7 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   double water_start_ = 0;
   double standoff_m_ = 2.5;
   control::PiServo standoff_servo_;
+  double pumped_s_ = 0;  ///< facade: time the pump has run in this attack
   /// Facade confirmation: the square is flown as a moving reference (map frame) the servo holds,
   /// not as open-loop velocities a gust adds to (grand seed 1 drifted 6 m along the wall).
   control::PiServo confirm_servo_;
