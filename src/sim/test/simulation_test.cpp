@@ -310,6 +310,25 @@ TEST(Vehicles, UavFollowsItsLagAndLimits) {
   EXPECT_GT(rollPitchYawOf(uav.pose().linear()).pitch, -1e-9);  // no nose-up while holding speed
 }
 
+TEST(Vehicles, TheAutomaticLandingHoldsItsPlaceInAGust) {
+  // A steady 3 m/s gust (0.9 m/s through the velocity loop) for the whole descent from 4 m: the
+  // landing's hold keeps it within half a metre of where it began; without it, it drifts metres.
+  auto drift = [](double hold_gain) {
+    UavDynamicsParams p;
+    p.landing_hold_gain_1_s = hold_gain;
+    UavDynamics uav(p, {0, 0, 0}, 0);
+    uav.takeOff();
+    for (int i = 0; i < 1000 && uav.mode() != UavDynamics::Mode::Flying; ++i) uav.step(0.01, Eigen::Vector3d::Zero(), 0);
+    const Eigen::Vector2d start = uav.position().head<2>();
+    uav.land();
+    for (int i = 0; i < 3000 && uav.mode() != UavDynamics::Mode::Landed; ++i) uav.step(0.01, Eigen::Vector3d(3, 0, 0), 0);
+    EXPECT_EQ(uav.mode(), UavDynamics::Mode::Landed);
+    return (uav.position().head<2>() - start).norm();
+  };
+  EXPECT_LT(drift(2.0), 0.5);
+  EXPECT_GT(drift(0.0), 2.0);
+}
+
 TEST(Vehicles, UgvRespectsItsLimits) {
   UgvDynamics ugv(UgvDynamicsParams{}, {0, 0, 0}, 0);
   ugv.command({{Time{}, "base_link"}, {3, 0, 0}, 5});

@@ -186,6 +186,31 @@ TEST_F(StationTest, RelaysTheTeamAndTheFiresReported) {
   EXPECT_EQ(team->fires[0].position, Eigen::Vector3d(6, -8, 0));
 }
 
+TEST_F(StationTest, RelaysTheAnemometersMeanOverItsWindow) {
+  // Readings of 3 m/s east for 70 s, then 1 m/s: the relay is the mean of the last 60 s.
+  comm::Bus mast(net, "station_mast"), listener(net, "m210_1");
+  std::optional<msgs::TeamState> team;
+  auto sub = listener.subscribe<msgs::TeamState>("team/state", [&](const msgs::TeamState& t) { team = t; });
+  Station station(bus, {}, params);
+  station.start();
+  net.runFor(milliseconds(1000));
+  ASSERT_TRUE(team);
+  EXPECT_EQ(team->wind_samples, 0);  // no anemometer yet
+  for (int k = 0; k < 100; ++k) {
+    msgs::Wind w;
+    w.header.stamp = mast.now();
+    w.velocity = Eigen::Vector3d(k < 70 ? 3.0 : 1.0, (k % 2) ? 0.5 : -0.5, 0.0);
+    mast.publish("station/wind", w);
+    net.runFor(milliseconds(1000));
+  }
+  ASSERT_TRUE(team);
+  EXPECT_GE(team->wind_samples, 59);
+  EXPECT_LE(team->wind_samples, 61);
+  // 30 readings of 1 and about 30 of 3 in the window; the alternating north-south part averages out.
+  EXPECT_NEAR(team->wind.x(), (30 * 1.0 + (team->wind_samples - 30) * 3.0) / team->wind_samples, 0.05);
+  EXPECT_NEAR(team->wind.y(), 0.0, 0.02);
+}
+
 /// A fire report as a robot sends it on <robot>/fires.
 msgs::FireDetection fireReport(const std::string& robot, std::uint32_t id, Eigen::Vector3d at, bool claimed = false, bool out = false) {
   msgs::FireDetection f;

@@ -26,6 +26,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
   msgs::PanTiltCommand pt;
   Time now;
   Eigen::Vector3d drift = Eigen::Vector3d::Zero();  ///< a steady gust the autopilot lets through [m/s]
+  std::optional<Eigen::Vector3d> wind;               ///< the station's mean wind, when it has one
 
   // Platform
   bool isUav() const override { return uav; }
@@ -35,6 +36,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
     s.localized = true;
     s.airborne = uav;
     s.stamp = now;
+    s.wind = wind;
     return s;
   }
   void sendVelocity(const msgs::VelocityCommand& c) override { cmd = c; }
@@ -277,6 +279,29 @@ TEST(Extinguish, BlanketPassKeepsItsScheduleAgainstAGustStrongerThanThePassSpeed
   EXPECT_NEAR(w.magnet_positions[1].x(), w.fire_at.x() - p.drop_ahead_m, 0.1);
   EXPECT_NEAR(w.magnet_positions[1].y(), w.fire_at.y(), p.drop_tolerance_m);
   EXPECT_EQ(r.message.find("dropped anyway"), std::string::npos) << r.message;
+}
+
+TEST(Extinguish, BlanketIsReleasedUpwindByTheDriftTheStationsWindPredicts) {
+  // 2 m/s east, 1 m/s north: with wind_drift_s 0.2 the sheet leaves 0.4 m west and 0.2 m south
+  // of where it would in still air; without the station's wind, where it would.
+  auto drop_at = [](std::optional<Eigen::Vector3d> wind) {
+    PlacingWorld w;
+    w.fire_at = Eigen::Vector3d(1.0, -0.5, 0.0);
+    w.position = Eigen::Vector3d(0.8, -0.6, 3.5);
+    w.wind = wind;
+    BlanketParams p;
+    p.wind_drift_s = 0.2;
+    UavBlanketBehaviour b(w, w, w, p);
+    FireExtinguishResult r;
+    EXPECT_EQ(run(b, w, {ExtinguishVariant::UavBlanket, w.fire_at}, 120, r), TaskStep::Succeeded) << r.message;
+    EXPECT_EQ(w.magnet_positions.size(), 2u);
+    return w.magnet_positions.size() == 2 ? w.magnet_positions[1] : Eigen::Vector3d::Zero();
+  };
+  const Eigen::Vector3d calm = drop_at(std::nullopt), windy = drop_at(Eigen::Vector3d(2.0, 1.0, 0.0));
+  const BlanketParams p;
+  EXPECT_NEAR(calm.x(), 1.0 - p.drop_ahead_m, 0.1);
+  EXPECT_NEAR(windy.x() - calm.x(), -0.4, 0.1);
+  EXPECT_NEAR(windy.y() - calm.y(), -0.2, p.drop_tolerance_m);
 }
 
 TEST(Extinguish, UgvSightsAimsCalibratesOnTheWetSpotAndPumpsItsAllotment) {
