@@ -239,10 +239,11 @@ void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_r
 TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
   const auto fire = view_.fire("front", target_);
   feedback.fire_in_view = fire.has_value();
+  const Pose3 level = yawOnly(platform_.state().pose);
   // The target follows the fire as it is seen (along the image axes the border does not cut), so
   // its blob is still the one asked for when the goal's estimate was off by more than the gate.
   if (fire)
-    if (const auto seen = view_.fireSeenInMap("front", target_)) followSeenFire(target_, *seen, *fire, yawOnly(platform_.state().pose), 2);
+    if (const auto seen = view_.fireSeenInMap("front", target_)) followSeenFire(target_, *seen, *fire, level, 2);
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
@@ -264,7 +265,6 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       } else {
         // Across the wall (body y, z) the square's reference advances with its velocity and the
         // servo holds it; the attack distance (body x) has its own hold.
-        const Pose3 level = yawOnly(platform_.state().pose);
         const Eigen::Vector3d feed = squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
         confirm_ref_ = confirm_ref_ ? Eigen::Vector3d(*confirm_ref_ + level.linear() * feed * dt) : level.translation();
         const Eigen::Vector3d hold = confirm_servo_(level.linear().transpose() * (*confirm_ref_ - level.translation()), dt);
@@ -309,7 +309,6 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     // carry it on.
     Eigen::Vector3d back = Eigen::Vector3d::Zero();
     if (seen_from_) {
-      const Pose3 level = yawOnly(platform_.state().pose);
       const double k = facade_.standoff_gain_1_s, limit = is_indoor_ ? indoor_.max_climb_m_s : facade_.max_speed_m_s;
       const Eigen::Vector3d off = level.linear().transpose() * (*seen_from_ - level.translation());
       back = Eigen::Vector3d(is_indoor_ ? clampAbs(k * off.x(), limit) : standoffHold(dt), clampAbs(k * off.y(), limit), clampAbs(k * off.z(), limit));
@@ -324,7 +323,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     return TaskStep::Running;
   }
   last_seen_ = now;
-  seen_from_ = platform_.state().pose.translation();
+  seen_from_ = level.translation();
   const auto zone = view_.lockOnZone("front", target_);
   if (!zone) {
     // Pushed out of the jet's reach (a gust): the attack-distance hold brings it back for a while.
@@ -406,17 +405,19 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   // camera's view, where the target's blob is lost. Out of view (a gust) the servo holds the UAV
   // over the target; along an image axis the border cuts (the centroid pulled towards the UAV)
   // the target stays where it is.
-  const Pose3 level = yawOnly(platform_.state().pose);
+  const PlatformState state = platform_.state();
+  const Pose3 level = yawOnly(state.pose);
   const auto seen = fire ? view_.fireSeenInMap("nadir", target_) : std::nullopt;
-  if (seen) followSeenFire(target_, Eigen::Vector3d(seen->x(), seen->y(), target_.z()), *fire, level, 0);
-  if (seen) placing_ = true;
+  if (seen) {
+    followSeenFire(target_, Eigen::Vector3d(seen->x(), seen->y(), target_.z()), *fire, level, 0);
+    placing_ = true;
+  }
   const Eigen::Vector3d offset = level.linear().transpose() * (target_ - level.translation());
-  // The fire from where the sheet hangs: what the pass and the drop are about.
   // The fire from where the sheet hangs: what the pass and the drop are about. With the station's
   // wind the sheet is aimed upwind of the fire by the drift its fall will add.
   Eigen::Vector3d from_sheet = offset - p_.gripper_offset;
-  if (const auto& wind = platform_.state().wind; wind && p_.wind_drift_s > 0)
-    from_sheet -= level.linear().transpose() * Eigen::Vector3d(p_.wind_drift_s * wind->x(), p_.wind_drift_s * wind->y(), 0);
+  if (state.wind && p_.wind_drift_s > 0)
+    from_sheet -= level.linear().transpose() * Eigen::Vector3d(p_.wind_drift_s * state.wind->x(), p_.wind_drift_s * state.wind->y(), 0);
   const bool placed = seen.has_value() || !fire;  // a view that cannot place frames: the pixel servo
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
@@ -432,7 +433,7 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   const Eigen::Vector3d pi = !placed || phase_ == Phase::Climb ? Eigen::Vector3d::Zero()
                              : along_pass ? servo_(Eigen::Vector3d(along_error, from_sheet.y(), 0), dt)
                                           : servo_(Eigen::Vector3d(offset.x(), offset.y(), 0), dt);
-  const double dz = goal_.fire_position.z() + p_.release_height_m - platform_.state().pose.translation().z();
+  const double dz = goal_.fire_position.z() + p_.release_height_m - state.pose.translation().z();
   // The velocity that centres the UAV over the fire, and whether it is centred.
   auto centring = [&]() -> std::pair<Eigen::Vector3d, bool> {
     if (placed) return {Eigen::Vector3d(pi.x(), pi.y(), 0), fire && offset.head<2>().norm() < p_.centre_tolerance_m};
