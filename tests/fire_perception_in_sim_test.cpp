@@ -124,7 +124,7 @@ TEST(FirePerceptionInSim, TracksFiresFromTheFrontCamerasWithLidarRanges) {
           if (centre && cam.inImage(*centre)) {
             ++with_centre;
             // The target fire's blob(s) as the view gives them: this blob must be part of it.
-            const auto chosen = perception::fireOfTarget(seg, cam, view.T_map_camera, fire.position, 0.5, 60.0);
+            const auto chosen = perception::fireOfTarget(seg, cam, view.T_map_camera, fire.position, 0.5, 0.5, 60.0);
             selected_right += chosen && (chosen->min_px.array() <= b.min_px.array()).all() &&
                               (chosen->max_px.array() >= b.max_px.array()).all();
           }

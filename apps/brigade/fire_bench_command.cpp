@@ -9,16 +9,23 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "brigade/core/clock.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/core/error.hpp"
+#include "brigade/msgs/mission.hpp"
+#include "brigade/msgs/sensors.hpp"
 #include "brigade/robot/bus_extinguisher.hpp"
 #include "brigade/robot/bus_platform.hpp"
 #include "brigade/robot/fire_perception_node.hpp"
@@ -34,6 +41,7 @@ namespace brigade::app {
 namespace {
 
 constexpr double kTick = 0.05;  ///< the harness's and the tasks' step [s]
+constexpr double kApproachSpeed = 0.8;  ///< of the approach's reference [m/s]
 
 struct Waypoint {
   Eigen::Vector3d position;
@@ -213,10 +221,29 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
   out.name = spec.name;
   out.robot = spec.robot;
   out.fire = spec.fire;
+  // The station's part: the anemometer's readings over the last 60 s, relayed as the team state's
+  // mean wind (what the facade's jet model and the blanket's release read).
+  std::deque<msgs::Wind> wind_readings;
+  auto wind_sub = bench.subscribe<msgs::Wind>("station/wind", [&](const msgs::Wind& w) {
+    wind_readings.push_back(w);
+    while (toSeconds(w.header.stamp - wind_readings.front().header.stamp) > 60.0) wind_readings.pop_front();
+    msgs::TeamState team;
+    team.header = {w.header.stamp, "map"};
+    for (const auto& r : wind_readings) team.wind += r.velocity;
+    team.wind /= static_cast<double>(wind_readings.size());
+    team.wind_samples = static_cast<int>(wind_readings.size());
+    bench.publish("team/state", team);
+  });
+
   enum class Stage { TakeOff, Approach, Detect, Attack, Done } stage = uav ? Stage::TakeOff : Stage::Detect;
   std::size_t waypoint = 0;
   Time stage_start{}, attack_start{};
   bool detect_started = false;
+  // Approach and confirmation motions move a reference that a PI servo holds, with the gains of
+  // the facade's attack-distance hold: a proportional hold on its own is carried off by the gusty
+  // scenario's gusts.
+  std::optional<Eigen::Vector3d> reference;
+  control::PiServo hold{1.5, 1.5 * 0.5, 1.5};
   auto velocity = [&](const Eigen::Vector3d& v, double yaw_rate) {
     msgs::VelocityCommand c;
     c.header = {network.now(), "map"};
@@ -244,12 +271,13 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
           return;
         }
         const auto& w = spec.approach[waypoint];
-        const Eigen::Vector3d e = w.position - state.pose.translation();
+        if (!reference) reference = state.pose.translation();
+        const Eigen::Vector3d to_go = w.position - *reference;
+        const Eigen::Vector3d feed = to_go.norm() > 1e-9 ? Eigen::Vector3d(to_go.normalized() * std::min(kApproachSpeed, to_go.norm() / kTick)) : Eigen::Vector3d::Zero();
+        *reference += feed * kTick;
         const double eyaw = wrapAngle(w.yaw - yawOf(state.pose));
-        Eigen::Vector3d v = 0.8 * e;
-        if (v.norm() > 1.0) v *= 1.0 / v.norm();
-        velocity(v, std::clamp(1.0 * eyaw, -0.5, 0.5));
-        if (e.norm() < 0.2 && std::abs(eyaw) < 0.05) ++waypoint;
+        velocity(feed + hold(*reference - state.pose.translation(), kTick), std::clamp(1.0 * eyaw, -0.5, 0.5));
+        if ((w.position - state.pose.translation()).norm() < 0.2 && to_go.norm() < 1e-6 && std::abs(eyaw) < 0.05) ++waypoint;
         return;
       }
       case Stage::Detect: {
@@ -263,9 +291,12 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
           detect_started = true;
           stage_start = now;
         }
-        if (uav) {  // the confirmation motion: sideways, +-0.4 m
+        if (uav) {  // the confirmation motion: sideways, +-0.45 m
           const double t = toSeconds(now - stage_start);
-          velocity(spec.sweep_axis * (std::fmod(t + 1.5, 6.0) < 3.0 ? 0.3 : -0.3), 0);
+          const Eigen::Vector3d feed = spec.sweep_axis * (std::fmod(t + 1.5, 6.0) < 3.0 ? 0.3 : -0.3);
+          if (!reference) reference = state.pose.translation();
+          *reference += feed * kTick;
+          velocity(feed + hold(*reference - state.pose.translation(), kTick), 0);
         }
         const auto step = detect.step(now, fb, r);
         if (step == tasks::TaskStep::Running) return;
@@ -355,12 +386,14 @@ void addFireBenchCommand(CLI::App& app, Action& action) {
   auto* cmd = bench->add_subcommand("fire", "Attacks of each kind in the simulator with the robot's perception, adapters and behaviours");
   struct Options {
     std::string scenario, seeds = "1..1", only;
+    int jobs = 1;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--scenario", o->scenario, "bench scenario (scenarios/mbzirc2020_c3/bench/fire-calm.yaml)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seeds", o->seeds, "seeds A..B (inclusive) or one seed");
   cmd->add_option("--only", o->only, "run only the attacks whose name contains this");
+  cmd->add_option("--jobs", o->jobs, "attacks run at once (each is deterministic; results do not depend on it)")->check(CLI::Range(1, 64));
   cmd->add_flag("--json", o->json, "print the result as JSON");
   cmd->callback([o, &action] {
     action = [o] {
@@ -371,25 +404,47 @@ void addFireBenchCommand(CLI::App& app, Action& action) {
       nlohmann::json runs = nlohmann::json::array();
       std::map<std::string, std::map<std::string, Summary>> summary;
       const bool progress = !o->json && isatty(2);
+      // Every (seed, attack) is its own simulation: they run on `jobs` threads and are reported in order.
+      std::vector<std::pair<std::uint64_t, const AttackSpec*>> todo;
       for (std::uint64_t seed = first; seed <= last; ++seed)
-        for (const auto& a : attacks) {
-          if (!o->only.empty() && a.name.find(o->only) == std::string::npos) continue;
-          const auto r = runAttack(o->scenario, seed, a);
-          const bool water = a.variant != tasks::ExtinguishVariant::UavBlanket;
-          auto j = r.toJson(water);
-          j["seed"] = seed;
-          runs.push_back(j);
-          auto& s = summary[a.name];
-          s["fire_position_err_m"].values.push_back(r.detected ? r.fire_position_err_m : 99.0);
-          s["water_emitted_l"].values.push_back(r.water_emitted_l);
-          if (water) s["water_on_target_l"].values.push_back(r.water_on_target_l);
-          else s["covered_fraction"].values.push_back(r.covered_fraction);
-          s["false_detections"].values.push_back(r.false_detections);
-          if (progress)
-            std::cerr << fmt::format("seed {} {}: err {:.2f} m, emitted {:.3f} L, {} {:.3f}, false {} ({})\n", seed, a.name,
-                                     r.fire_position_err_m, r.water_emitted_l, water ? "on target" : "covered",
-                                     water ? r.water_on_target_l : r.covered_fraction, r.false_detections, r.message);
-        }
+        for (const auto& a : attacks)
+          if (o->only.empty() || a.name.find(o->only) != std::string::npos) todo.emplace_back(seed, &a);
+      std::vector<AttackResult> results(todo.size());
+      std::vector<std::string> errors(todo.size());
+      std::atomic<std::size_t> next{0};
+      std::vector<std::thread> pool;
+      for (int j = 0; j < o->jobs; ++j)
+        pool.emplace_back([&] {
+          for (std::size_t k; (k = next++) < todo.size();) {
+            try {
+              results[k] = runAttack(o->scenario, todo[k].first, *todo[k].second);
+            } catch (const std::exception& ex) {
+              errors[k] = ex.what();
+            }
+          }
+        });
+      for (auto& th : pool) th.join();
+      for (std::size_t k = 0; k < todo.size(); ++k)
+        if (!errors[k].empty()) throw Error(fmt::format("seed {} {}: {}", todo[k].first, todo[k].second->name, errors[k]));
+      for (std::size_t k = 0; k < todo.size(); ++k) {
+        const auto seed = todo[k].first;
+        const auto& a = *todo[k].second;
+        const auto& r = results[k];
+        const bool water = a.variant != tasks::ExtinguishVariant::UavBlanket;
+        auto j = r.toJson(water);
+        j["seed"] = seed;
+        runs.push_back(j);
+        auto& s = summary[a.name];
+        s["fire_position_err_m"].values.push_back(r.detected ? r.fire_position_err_m : 99.0);
+        s["water_emitted_l"].values.push_back(r.water_emitted_l);
+        if (water) s["water_on_target_l"].values.push_back(r.water_on_target_l);
+        else s["covered_fraction"].values.push_back(r.covered_fraction);
+        s["false_detections"].values.push_back(r.false_detections);
+        if (progress)
+          std::cerr << fmt::format("seed {} {}: err {:.2f} m, emitted {:.3f} L, {} {:.3f}, false {} ({})\n", seed, a.name,
+                                   r.fire_position_err_m, r.water_emitted_l, water ? "on target" : "covered",
+                                   water ? r.water_on_target_l : r.covered_fraction, r.false_detections, r.message);
+      }
       nlohmann::json sj;
       for (auto& [name, fields] : summary)
         for (auto& [field, s] : fields) {

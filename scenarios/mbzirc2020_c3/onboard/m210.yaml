@@ -20,12 +20,12 @@ navigation:
   # Obstacles grow by this on the prior map and in the local grid. The M210 is 0.6 m in radius and
   # the simulator counts contact within 0.9 of it along each axis (0.54 m off a face, 0.76 m off a
   # corner); a path keeps about the inflation less a cell diagonal off faces. (0.8 met tower_south's
-  # corner on the way home, default.yaml seed 1. A 2 m window has no free cell left at 1.0: lower
-  # it for window entries.)
-  inflation_m: 1.0
+  # corner on the way home, default.yaml seed 1; 1.0 met tower_east leaving its facade fire for
+  # home, trial2 seed 7. A 2 m window has no free cell left at 1.0: lower it for window entries.)
+  inflation_m: 1.2
   local_planner:
     rate_hz: 10.0
-    planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 1.0, scans_kept: 3}
+    planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 1.2, scans_kept: 3}
     compute: {mean_ms: 30.0, jitter_ms: 8.0, min_ms: 10.0}
 # Fire perception and extinguishing (robot::FireOnboardConfig): the camera as calibrated, the
 # nozzle as mounted and the jet as measured on the bench (a 45-degree throw lands 3 m away).

@@ -88,7 +88,7 @@ std::optional<FireBlob> FirePerception::blobOf(const std::string& name, const st
   if (!cam.latest || cam.latest->segmentation.blobs.empty()) return std::nullopt;
   const auto& seg = cam.latest->segmentation;
   if (!target) return seg.blobs.front();  // largest first
-  return fireOfTarget(seg, cam.model, cam.latest->view.T_map_camera, *target, params_.target_radius_m, max_distance_px);
+  return fireOfTarget(seg, cam.model, cam.latest->view.T_map_camera, *target, params_.target_radius_m, params_.target_search_m, max_distance_px);
 }
 
 }  // namespace brigade::perception

@@ -16,28 +16,54 @@ Eigen::Matrix3d FireTrack::covariance() const {
   // Every measurement of a fire shares the robot's pose error, which averaging does not remove:
   // no axis is reported (or gated) tighter than min_std_m.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(information.inverse());
-  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(min_std_m * min_std_m);
+  const double floor = std::isfinite(best_shared_sigma_m) ? std::max(min_std_m, best_shared_sigma_m) : min_std_m;
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(floor * floor);
   return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 double FireTrack::residualChi2() const {
-  // sum z^T R^-1 z - x^T Y x, with x^T Y x = y^T x; clamped at 0 against rounding.
-  return std::max(0.0, weighted_sq_sum - information_vector.dot(position()));
+  Eigen::Matrix3d Y = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();
+  for (const auto& m : recent_measurements) Y += m.information, y += m.information * m.position;
+  if (recent_measurements.empty()) return 0;
+  const Eigen::Vector3d x = Y.ldlt().solve(y);
+  double sum = 0;
+  for (const auto& m : recent_measurements) sum += (m.position - x).dot(m.information * (m.position - x));
+  return sum;
 }
 
 double FireTrack::velocityChi2() const {
-  const Eigen::Matrix<double, 6, 6> cov = motion_information.inverse();
-  const Eigen::Vector3d v = (cov * motion_vector).tail<3>();
+  if (recent_measurements.empty()) return 0;
+  // [x, v], v in m/s since the window's first measurement; the prior: v within about 1000 m/s.
+  Eigen::Matrix<double, 6, 6> Y = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
+  Y.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * 1e-6;
+  const Time t0 = recent_measurements.front().stamp;
+  for (const auto& m : recent_measurements) {
+    Eigen::Matrix<double, 3, 6> H;
+    H << Eigen::Matrix3d::Identity(), toSeconds(m.stamp - t0) * Eigen::Matrix3d::Identity();
+    Y += H.transpose() * m.information * H;
+    y += H.transpose() * (m.information * m.position);
+  }
+  const Eigen::Matrix<double, 6, 6> cov = Y.inverse();
+  const Eigen::Vector3d v = (cov * y).tail<3>();
   return v.dot(cov.bottomRightCorner<3, 3>().ldlt().solve(v));
+}
+
+double FireTrack::recentBaseline() const {
+  double b = 0;
+  for (const auto& m : recent_measurements) b = std::max(b, (m.camera_position - recent_measurements.front().camera_position).norm());
+  return b;
+}
+
+double FireTrack::recentSeconds() const {
+  return recent_measurements.empty() ? 0.0 : toSeconds(recent_measurements.back().stamp - recent_measurements.front().stamp);
 }
 
 namespace {
 
-// Adds a measurement at `tau` seconds after the track began to its constant-velocity fit.
-void addMotion(FireTrack& t, const FireMeasurement& m, const Eigen::Matrix3d& Rinv, double tau) {
-  Eigen::Matrix<double, 3, 6> H;
-  H << Eigen::Matrix3d::Identity(), tau * Eigen::Matrix3d::Identity();
-  t.motion_information += H.transpose() * Rinv * H;
-  t.motion_vector += H.transpose() * (Rinv * m.position);
+void remember(FireTrack& t, const FireMeasurement& m, const Eigen::Matrix3d& Rinv, Time stamp, double window_s) {
+  t.recent_measurements.push_back({stamp, m.position, Rinv, m.camera_position});
+  while (toSeconds(stamp - t.recent_measurements.front().stamp) > window_s) t.recent_measurements.pop_front();
 }
 
 }  // namespace
@@ -95,8 +121,8 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     const Eigen::Matrix3d Rinv = m.covariance.inverse();
     tr.information += Rinv;
     tr.information_vector += Rinv * m.position;
-    tr.weighted_sq_sum += m.position.dot(Rinv * m.position);
-    addMotion(tr, m, Rinv, (stamp - tr.first_seen).count() * 1e-9);
+    remember(tr, m, Rinv, stamp, params_.consistency_window_s);
+    tr.best_shared_sigma_m = std::min(tr.best_shared_sigma_m, m.shared_sigma_m);
   }
   // Age every track that was in view: shift its recent-frames history, count misses.
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -118,9 +144,9 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     const std::uint32_t window_mask =
         params_.confirm_window >= 32 ? ~0u : ((1u << params_.confirm_window) - 1u);
     if (!tr.confirmed && std::popcount(tr.recent & window_mask) >= params_.confirm_frames &&
-        tr.baseline_m >= params_.min_baseline_m &&
-        (tr.last_seen - tr.first_seen).count() * 1e-9 >= params_.min_track_seconds - 1e-9 &&
-        tr.residualChi2() <= chi2Quantile99(3.0 * (tr.observations - 1)) &&
+        static_cast<int>(tr.recent_measurements.size()) >= params_.confirm_frames &&
+        tr.recentBaseline() >= params_.min_baseline_m && tr.recentSeconds() >= params_.min_track_seconds - 1e-9 &&
+        tr.residualChi2() <= chi2Quantile99(3.0 * (static_cast<double>(tr.recent_measurements.size()) - 1)) &&
         tr.velocityChi2() <= chi2Quantile99(3.0)) {
       tr.confirmed = true;
     }
@@ -134,12 +160,10 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     tr.id = next_id_++;
     tr.information = m.covariance.inverse();
     tr.information_vector = tr.information * m.position;
-    tr.weighted_sq_sum = m.position.dot(tr.information_vector);
     tr.first_camera_position = m.camera_position;
     tr.min_std_m = params_.min_position_std_m;
-    // The prior: v within about 1000 m/s, so one instant's measurements are well posed.
-    tr.motion_information.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * 1e-6;
-    addMotion(tr, m, tr.information, 0.0);
+    tr.best_shared_sigma_m = m.shared_sigma_m;
+    remember(tr, m, tr.information, stamp, params_.consistency_window_s);
     tr.observations = 1;
     tr.recent = 1;
     tr.peak_celsius = m.peak_celsius;
@@ -150,17 +174,30 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
   }
 }
 
+namespace {
+constexpr double kMaxProbeStepM = 1.5;  ///< how far towards the camera kindAt looks for free space
+}  // namespace
+
 msgs::FireKind FireTracker::kindAt(const Eigen::Vector3d& p, const Eigen::Vector3d& seen_from) const {
   const double height = p.z() - params_.ground_z;
   if (!map_ || map_->geometry().cellCount() == 0) {
     return height < params_.ground_fire_max_height_m ? msgs::FireKind::Outdoor : msgs::FireKind::Unknown;
   }
   // Step off the surface towards where it was seen from: that space is free (the camera saw
-  // through it), so rays from there are not stuck in the fire's own wall.
+  // through it), so rays from there are not stuck in the fire's own wall, or in the ground: seen
+  // at a shallow angle, two cells towards the camera left a ground fire inside the ground's
+  // cells, whose rays all hit at once (trial2's outdoor fire was taken for an indoor one).
   const double res = map_->geometry().resolution;
   Eigen::Vector3d towards = seen_from - p;
   const double dist = towards.norm();
-  const Eigen::Vector3d q = dist > 1e-6 ? Eigen::Vector3d(p + towards * (std::min(dist, 2.0 * res) / dist)) : p;
+  Eigen::Vector3d q = p;
+  if (dist > 1e-6) {
+    const Eigen::Vector3d unit = towards / dist;
+    double step = std::min(dist, 2.0 * res);
+    q = p + unit * step;
+    for (; step < std::min(dist, kMaxProbeStepM) && map_->atWorld(q) == map::CellState::Occupied; step += 0.5 * res)
+      q = p + unit * step;
+  }
   // Indoors: a ceiling above and walls on most sides.
   if (castRay(*map_, q, Eigen::Vector3d::UnitZ(), params_.roof_search_m)) {
     int walls = 0;

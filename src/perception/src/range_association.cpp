@@ -118,6 +118,17 @@ std::optional<double> castRay(const map::VoxelGrid& grid, const Eigen::Vector3d&
   return hit;
 }
 
+double faceIncidenceCosine(const map::VoxelGrid& grid, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range_m) {
+  const auto& g = grid.geometry();
+  const double eps = 0.05 * g.resolution;
+  const Eigen::Vector3i before = g.cellOf(origin + dir * (range_m - eps)), at = g.cellOf(origin + dir * (range_m + eps));
+  const Eigen::Vector3i step = (at - before).cwiseAbs();
+  if (step.sum() != 1) return 1.0;  // through an edge or a corner, or no change
+  int axis = 0;
+  step.maxCoeff(&axis);
+  return std::abs(dir[axis]);
+}
+
 const char* toString(RangeSource s) {
   switch (s) {
     case RangeSource::Lidar: return "lidar";
@@ -161,6 +172,13 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
   const double angle_sigma = std::hypot(pixel_sigma / f, view.attitude_sigma_rad);
 
   double range = 0, range_sigma = 0;
+  // Along a ray that meets its surface at incidence i, an angle error e moves the hit r e tan(i).
+  auto grazing = [&](double r) {
+    if (!inputs.map) return 0.0;
+    const double c = std::max(0.1, faceIncidenceCosine(*inputs.map, origin, dir, r));
+    return std::sqrt(1 - c * c) / c;
+  };
+  double tan_incidence = 0;
   if (inputs.cloud) {
     if (auto lr = lidarRange(blob, seg, camera, *inputs.cloud, inputs.T_camera_lidar, params)) {
       // The range was measured along the points' own rays; the centroid ray's length to the same
@@ -168,12 +186,16 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
       range = lr->range_m;
       range_sigma = params.lidar_sigma_m + params.lidar_sigma_per_m * range + lr->spread_m;
       m.source = RangeSource::Lidar;
+      // The surface's orientation from the map, when the map has it where the LIDAR saw it.
+      if (inputs.map)
+        if (const auto r = castRay(*inputs.map, origin, dir, range + 1.0); r && std::abs(*r - range) < 0.5) tan_incidence = grazing(*r);
     }
   }
   if (m.source == RangeSource::None && inputs.map) {
     if (auto r = castRay(*inputs.map, origin, dir, params.max_map_ray_m)) {
       range = *r;
-      range_sigma = params.map_sigma_m + params.map_sigma_per_m * range;
+      tan_incidence = grazing(range);
+      range_sigma = std::hypot(params.map_sigma_m + params.map_sigma_per_m * range, range * angle_sigma * tan_incidence);
       m.source = RangeSource::Map;
     }
   }
@@ -182,12 +204,14 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
     // A height error dh moves the hit by dh / sin(elevation) along the ray.
     range_sigma = params.ground_sigma_m / -dir.z();
     m.source = RangeSource::Ground;
+    tan_incidence = std::sqrt(1 - dir.z() * dir.z()) / std::max(0.1, -dir.z());
   }
   if (m.source == RangeSource::None) {
     range = params.no_range_default_m;
     range_sigma = params.no_range_sigma_m;
   }
   m.range_m = range;
+  if (m.source != RangeSource::None) m.shared_sigma_m = params.shared_angle_sigma_rad * range * (1 + std::min(tan_incidence, 10.0));
   if (m.source != RangeSource::None) {
     m.area_m2 = blob.area * (range / camera.intrinsics.fx) * (range / camera.intrinsics.fy);
   }
@@ -205,16 +229,16 @@ const FireBlob* blobOfTarget(const Segmentation& seg, const CameraModel& camera,
 
 std::optional<FireBlob> fireOfTarget(const Segmentation& seg, const CameraModel& camera,
                                      const Eigen::Isometry3d& T_map_camera, const Eigen::Vector3d& target_map,
-                                     double radius_m, double max_distance_px) {
+                                     double radius_m, double search_radius_m, double max_distance_px) {
   const Eigen::Vector3d q = T_map_camera.inverse() * target_map;
   const auto px = camera.project(q);
   if (!px) return std::nullopt;
-  const double radius_px = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy) * radius_m / q.z();
+  const double px_per_m = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy) / q.z();
   std::vector<const FireBlob*> members;
   for (const auto& b : seg.blobs)
-    if ((b.centroid - *px).norm() <= radius_px) members.push_back(&b);
+    if ((b.centroid - *px).norm() <= px_per_m * radius_m) members.push_back(&b);
   if (!members.empty()) return combineBlobs(members);
-  const FireBlob* b = nearestBlob(seg, *px, max_distance_px);
+  const FireBlob* b = nearestBlob(seg, *px, std::max(max_distance_px, px_per_m * search_radius_m));
   return b ? std::optional<FireBlob>(*b) : std::nullopt;
 }
 

@@ -155,6 +155,47 @@ TEST(FireTracker, SlowlySlidingHotSpotDoesNotConfirm) {
   EXPECT_GE(max_obs, 2) << "the glint should have associated with its own track at least once";
 }
 
+TEST(FireTracker, EarlyMeasurementsFromFarOffDoNotKeepAFireUnconfirmedForGood) {
+  // grand seed 4: seen first from the south during the approach, its range from the map 0.8 m
+  // long; seconds later the sweep passes 2.6 m west of it. Judged over the whole track, the few
+  // early measurements failed the still-fire tests for good (the long lever arm in time makes
+  // their offset a velocity); over the last consistency_window_s, the fire confirms once they
+  // are older than that.
+  const Eigen::Vector3d fire(-10.4, 8.0, 2.0);
+  auto run = [&](double window_s) {
+    FireTrackerParams params;
+    params.consistency_window_s = window_s;
+    FireTracker tracker(params);
+    auto rng = RandomStream(23).at(0);
+    std::int64_t t = 0;
+    for (int k = 0; k < 6; ++k) {
+      // The offset grows as the camera closes in (its range bias shrinking with the distance).
+      auto m = measure(fire, Eigen::Vector3d(-13.0, 1.0 + 0.1 * k, 3.0), 1.0, rng);
+      m.position.y() += 0.4 + 0.1 * k;
+      tracker.update({m}, Time::fromNanoseconds(t += 100'000'000));
+    }
+    t += 12'000'000'000;
+    for (int k = 0; k < 40; ++k)
+      tracker.update({measure(fire, Eigen::Vector3d(-13.0, 7.0 + 0.05 * k, 2.6), 0.1, rng)}, Time::fromNanoseconds(t += 100'000'000));
+    EXPECT_EQ(tracker.tracks().size(), 1u);
+    return tracker.tracks().empty() ? false : tracker.tracks()[0].confirmed;
+  };
+  EXPECT_FALSE(run(1e9));
+  EXPECT_TRUE(run(5.0));
+}
+
+TEST(FireTracker, HotSpotDrivingPastForLongDoesNotConfirm) {
+  // The service vehicle's exhaust at 0.5 m/s, watched for 12 s: the window judges 5 s of it,
+  // 2.5 m of drift.
+  FireTracker tracker;
+  auto rng = RandomStream(29).at(0);
+  for (int k = 0; k < 120; ++k) {
+    const Eigen::Vector3d cam(0.0, 0.05 * k, 6.0);
+    tracker.update({measure(Eigen::Vector3d(10.0, 0.05 * k, 0.4), cam, 0.1, rng)}, Time::fromNanoseconds(k * std::int64_t{100000000}));
+  }
+  EXPECT_TRUE(tracker.detections("m210_1").empty());
+}
+
 TEST(FireTracker, ConfirmationNeedsABaselineUnlessTurnedOff) {
   // From one place a glint looks like a fire: the tracker waits for the camera to move.
   auto rng = RandomStream(17).at(0);
@@ -202,6 +243,27 @@ TEST(FireTracker, CovarianceHasAFloor) {
   const auto ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(tracker.tracks()[0].covariance()).eigenvalues();
   EXPECT_NEAR(ev.minCoeff(), 0.05 * 0.05, 1e-9);
   EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(tracker.tracks()[0].information.inverse()).eigenvalues().minCoeff(), 1e-4);
+}
+
+TEST(FireTracker, CovarianceFloorIsTheSmallestSharedErrorOfItsMeasurements) {
+  // Every frame from one viewpoint shares the pose's yaw error (FireMeasurement::shared_sigma_m,
+  // 0.56 m from 28 m): 200 of them are no better than one, which keeps them from confirming a
+  // detection (its limit is 0.3 m) until seen from nearer.
+  FireTracker tracker;
+  auto rng = RandomStream(31).at(0);
+  auto fix = [&](const Eigen::Vector3d& camera, double shared) {
+    auto m = measure({28, 1, 0.5}, camera, 0.05, rng);
+    m.source = RangeSource::Lidar;
+    m.area_m2 = 0.36;
+    m.shared_sigma_m = shared;
+    return m;
+  };
+  for (int k = 0; k < 200; ++k) tracker.update({fix({0, 0, 4}, 0.56)}, Time::fromSeconds(0.1 * k));
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  auto smallest = [&] { return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(tracker.tracks()[0].covariance()).eigenvalues().minCoeff()); };
+  EXPECT_NEAR(smallest(), 0.56, 1e-6);
+  tracker.update({fix({25.2, 0.5, 1.5}, 0.06)}, Time::fromSeconds(20.1));  // once from 3 m
+  EXPECT_NEAR(smallest(), 0.06, 1e-6);
 }
 
 TEST(FireTracker, ChiSquareQuantile) {
@@ -253,6 +315,9 @@ TEST(FireTracker, KindFromThePositionAgainstTheMap) {
   EXPECT_EQ(tracker.kindAt({3, 3, 0.1}, {2, 2, 1.5}), msgs::FireKind::Indoor);
   EXPECT_EQ(tracker.kindAt({-5, 9.9, 4.0}, {-5, 5, 4}), msgs::FireKind::Facade);
   EXPECT_EQ(tracker.kindAt({-5, -5, 0.05}, {-5, -10, 5}), msgs::FireKind::Outdoor);
+  // Placed in the ground's cells and seen at a shallow angle (from 11 m off, 2.5 m up), two cells
+  // towards the camera are still in the ground, where every ray hits at once: not a room.
+  EXPECT_EQ(tracker.kindAt({-5, -5, -0.15}, {6, -7, 2.5}), msgs::FireKind::Outdoor);
   EXPECT_EQ(tracker.kindAt({-5, 0, 5}, {-5, -5, 5}), msgs::FireKind::Unknown);
   FireTracker no_map;
   EXPECT_EQ(no_map.kindAt({-5, -5, 0.05}, {0, 0, 5}), msgs::FireKind::Outdoor);

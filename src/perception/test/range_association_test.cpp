@@ -99,15 +99,20 @@ TEST(RangeAssociation, WrongExtrinsicMissesTheBlob) {
   EXPECT_FALSE(lidarRange(s.seg.blobs[0], s.seg, s.cam, s.cloud, wrong));
 }
 
-TEST(RangeAssociation, MapRayWhenNoLidarPointFallsIn) {
-  // A wall of voxels at x in [10, 10.2).
+// A wall of voxels at x in [10, 10.2), from y = -half_y_m to half_y_m, z -2 to 6 m.
+map::VoxelGrid wallAtTenMetres(double half_y_m) {
   map::GridGeometry g;
-  g.origin = Eigen::Vector3d(-2, -10, -2);
+  g.origin = Eigen::Vector3d(-2, -half_y_m, -2);
   g.resolution = 0.2;
-  g.size = Eigen::Vector3i(70, 100, 40);
+  g.size = Eigen::Vector3i(70, static_cast<int>(std::lround(2 * half_y_m / 0.2)), 40);
   map::VoxelGrid grid(g, map::CellState::Free);
   for (int y = 0; y < g.size.y(); ++y)
     for (int z = 0; z < g.size.z(); ++z) grid.set({60, y, z}, map::CellState::Occupied);
+  return grid;
+}
+
+TEST(RangeAssociation, MapRayWhenNoLidarPointFallsIn) {
+  const map::VoxelGrid grid = wallAtTenMetres(10.0);
   const auto hit = castRay(grid, Eigen::Vector3d(0.05, 0.03, 0.01), Eigen::Vector3d(1, 0, 0), 40);
   ASSERT_TRUE(hit);
   EXPECT_NEAR(*hit, 10.0 - 0.05, 1e-6);
@@ -132,6 +137,41 @@ TEST(RangeAssociation, MapRayWhenNoLidarPointFallsIn) {
   const auto m = measureBlob(s.seg.blobs[0], s.seg, s.cam, view, in);
   EXPECT_EQ(m.source, RangeSource::Map);
   EXPECT_NEAR(m.position.x(), 10.0, 1e-6);
+
+  // The wall's face is entered along x: a ray 60 deg off its normal meets it at cos 0.5.
+  const Eigen::Vector3d grazing = Eigen::Vector3d(0.5, std::sqrt(0.75), 0).normalized();
+  const auto at = castRay(grid, Eigen::Vector3d(0.05, -8.0, 0.01), grazing, 40);
+  ASSERT_TRUE(at);
+  EXPECT_NEAR(faceIncidenceCosine(grid, Eigen::Vector3d(0.05, -8.0, 0.01), grazing, *at), 0.5, 1e-9);
+  EXPECT_NEAR(faceIncidenceCosine(grid, Eigen::Vector3d(0.05, 0.03, 0.01), Eigen::Vector3d(1, 0, 0), *hit), 1.0, 1e-9);
+}
+
+TEST(RangeAssociation, AGrazingRaySharesMoreOfItsErrorWithEveryFrame) {
+  // The same wall seen face-on and 60 deg off its normal (grand seed 9 first saw the annex fire
+  // 68 deg off): the shared part of the error is the range times 0.02 rad, stretched by
+  // 1 + tan(60 deg) = 2.7 along the grazing ray, and the range's own deviation grows too.
+  const map::VoxelGrid grid = wallAtTenMetres(20.0);
+  WallScene s;
+  msgs::PointCloud empty;
+  RangeInputs in;
+  in.cloud = &empty;
+  in.map = &grid;
+  auto seenAlong = [&](double yaw) {
+    Viewpoint view;
+    view.T_map_camera = s.T_cl.inverse();
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    view.T_map_camera.linear() = turn * view.T_map_camera.linear();
+    return measureBlob(s.seg.blobs[0], s.seg, s.cam, view, in);
+  };
+  const auto face_on = seenAlong(0.0), oblique = seenAlong(60.0 * M_PI / 180.0);
+  ASSERT_EQ(face_on.source, RangeSource::Map);
+  ASSERT_EQ(oblique.source, RangeSource::Map);
+  const RangeParams p;
+  EXPECT_GE(face_on.shared_sigma_m, p.shared_angle_sigma_rad * face_on.range_m);  // the blob is 4 deg off the axis
+  EXPECT_LT(face_on.shared_sigma_m, 1.1 * p.shared_angle_sigma_rad * face_on.range_m);
+  EXPECT_GT(oblique.shared_sigma_m, 2.5 * p.shared_angle_sigma_rad * oblique.range_m);
+  const Eigen::Vector3d ray = (oblique.position - oblique.camera_position).normalized();
+  EXPECT_GT(ray.dot(oblique.covariance * ray), (p.map_sigma_m + p.map_sigma_per_m * oblique.range_m) * (p.map_sigma_m + p.map_sigma_per_m * oblique.range_m));
 }
 
 TEST(RangeAssociation, GroundFireFromTheAltitude) {

@@ -1,8 +1,6 @@
 #include "brigade/robot/fire_perception_node.hpp"
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 
 #include "brigade/core/error.hpp"
@@ -170,11 +168,15 @@ std::optional<tasks::LockOnZone> FirePerceptionNode::lockOnZone(const std::strin
   return aim->zone;
 }
 
-std::optional<Eigen::Vector3d> FirePerceptionNode::jetMiss(const std::string&, const Eigen::Vector3d& target_map) const {
+std::optional<Eigen::Vector3d> FirePerceptionNode::jetMiss(const std::string&, const Eigen::Vector3d& target_map,
+                                                          const tasks::JetFlightConditions& conditions) const {
   const auto pose = latestPose();
   if (!pose) return std::nullopt;
-  const Eigen::Vector3d fire_body = yawOnly(pose->pose).inverse() * target_map;
-  const auto hit = bodyJetHit(config_.fire, fire_body);
+  const Pose3 level = yawOnly(pose->pose);
+  const Eigen::Vector3d fire_body = level.inverse() * target_map;
+  const Eigen::Vector3d wind_body = conditions.wind ? Eigen::Vector3d(level.linear().transpose() * *conditions.wind) : Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d tilt = level.linear().transpose() * pose->pose.linear();
+  const auto hit = bodyJetHit(config_.fire, fire_body, wind_body, conditions.carrier_velocity_body, tilt);
   if (!hit) return std::nullopt;
   return Eigen::Vector3d(0, hit->y() - fire_body.y(), hit->z() - fire_body.z());
 }

@@ -65,6 +65,24 @@ std::optional<double> JetModel::heightAt(double elevation_rad, double horizontal
   return tau * (vz + kGravity * tau) * fraction - kGravity * tau * t;
 }
 
+std::optional<Eigen::Vector3d> JetModel::flightTo(const Eigen::Vector3d& launch, const Eigen::Vector3d& wind, double ahead_m) const {
+  const double tau = drag_time_s;
+  const Eigen::Vector3d relaxed = wind + Eigen::Vector3d(0, 0, -kGravity * tau);  // the drop's terminal velocity
+  auto at = [&](double t) -> Eigen::Vector3d { return relaxed * t + (launch - relaxed) * tau * -std::expm1(-t / tau); };
+  // x(t) rises while its speed, relaxed.x + (launch.x - relaxed.x) e^(-t/tau), is positive:
+  // for ever with no headwind, else until t_max; a drop that falls for 10 s is lost anyway.
+  double t_max = 10.0;
+  if (launch.x() <= 0 && relaxed.x() <= 0) return std::nullopt;
+  if (relaxed.x() < 0) t_max = std::min(t_max, tau * std::log((launch.x() - relaxed.x()) / -relaxed.x()));
+  if (at(t_max).x() < ahead_m) return std::nullopt;
+  double lo = 0, hi = t_max;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (at(mid).x() < ahead_m ? lo : hi) = mid;
+  }
+  return at(0.5 * (lo + hi));
+}
+
 void JetModel::visit(ParamVisitor& v) {
   v.value("exit_speed_m_s", exit_speed_m_s, "speed of the water leaving the nozzle [m/s]", positive<double>());
   v.value("drag_time_s", drag_time_s, "drag time constant of a drop (the stream's drop with distance) [s]", positive<double>());
@@ -125,22 +143,21 @@ std::optional<JetAim> zoneAt(const FireOnboardConfig& config, const ThermalCamer
 
 }  // namespace
 
-std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body) {
+std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body, const Eigen::Vector3d& wind_body,
+                                          const Eigen::Vector3d& carrier_body, const Eigen::Matrix3d& tilt) {
   const auto& nozzle = config.nozzle;
   if (nozzle.mount != "body") return std::nullopt;
-  const Pose3 n = nozzle.pose.pose();
+  Pose3 tilted = Pose3::Identity();
+  tilted.linear() = tilt;
+  const Pose3 n = tilted * nozzle.pose.pose();
   const Eigen::Vector3d dir = n.linear().col(0);
-  Eigen::Vector2d horizontal = dir.head<2>();
-  if (horizontal.norm() < 1e-6) return std::nullopt;
-  horizontal.normalize();
-  if (horizontal.x() <= 1e-6) return std::nullopt;
-  const double elevation = std::asin(std::clamp(dir.z(), -1.0, 1.0));
-  // Along the jet's horizontal direction until it is as far ahead as the fire.
-  const double s = (fire_body.x() - n.translation().x()) / horizontal.x();
-  if (s <= 0) return std::nullopt;
-  const auto h = nozzle.jet.heightAt(elevation, s);
-  if (!h) return std::nullopt;
-  return n.translation() + Eigen::Vector3d(s * horizontal.x(), s * horizontal.y(), *h);
+  if (dir.x() <= 1e-6) return std::nullopt;
+  // Until it is as far ahead as the fire.
+  const double ahead = fire_body.x() - n.translation().x();
+  if (ahead <= 0) return std::nullopt;
+  const auto flown = nozzle.jet.flightTo(nozzle.jet.exit_speed_m_s * dir + carrier_body, wind_body, ahead);
+  if (!flown) return std::nullopt;
+  return n.translation() + *flown;
 }
 
 std::optional<JetAim> lockOnZoneFor(const FireOnboardConfig& config, const ThermalCameraConfig& camera,

@@ -18,11 +18,11 @@ const std::filesystem::path kOnboard = std::filesystem::path(BRIGADE_SOURCE_DIR)
 // A drop from `nozzle` (jet along its x axis) at `speed`, relaxing to still air with `tau`,
 // integrated with small steps until `stop` says so; returns where it stopped.
 template <class Stop>
-Eigen::Vector3d integrateDrop(const Pose3& nozzle, double speed, double tau, Stop stop) {
+Eigen::Vector3d integrateDrop(const Pose3& nozzle, double speed, double tau, Stop stop, const Eigen::Vector3d& wind = Eigen::Vector3d::Zero()) {
   Eigen::Vector3d p = nozzle.translation(), v = nozzle.linear().col(0) * speed;
   const double dt = 1e-5;
   for (int i = 0; i < 1'000'000 && !stop(p); ++i) {
-    const Eigen::Vector3d a = Eigen::Vector3d(0, 0, -9.81) - v / tau;
+    const Eigen::Vector3d a = Eigen::Vector3d(0, 0, -9.81) - (v - wind) / tau;
     v += a * dt;
     p += v * dt;
   }
@@ -62,6 +62,57 @@ TEST(JetModel, HeightMatchesAnIntegratedDrop) {
       EXPECT_NEAR(*h, p.z(), 2e-3) << "elevation " << e << ", distance " << d;
     }
   EXPECT_FALSE(jet.heightAt(0.0, 20.0));  // drag stops it first
+}
+
+TEST(JetModel, FlightInWindMatchesAnIntegratedDrop) {
+  // The M600's nozzle at a facade 1.8 m ahead in the trials' 2.2 m/s mean wind, from four sides:
+  // the mean wind alone moves the hit by up to 0.1 m, two thirds of the opening's half.
+  const auto cfg = loadOnboardConfig(kOnboard / "m600.yaml").fire;
+  const Pose3 nozzle = cfg.nozzle.pose.pose();
+  const double ahead = 1.8;
+  const auto still = bodyJetHit(cfg, Eigen::Vector3d(nozzle.translation().x() + ahead, 0, 0));
+  ASSERT_TRUE(still);
+  double largest_shift = 0;
+  for (const Eigen::Vector3d& wind : {Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(-2, 1, 0), Eigen::Vector3d(1, -2, 0), Eigen::Vector3d(-1, 2, 0)}) {
+    const auto hit = bodyJetHit(cfg, Eigen::Vector3d(nozzle.translation().x() + ahead, 0, 0), wind);
+    ASSERT_TRUE(hit) << wind.transpose();
+    const Eigen::Vector3d expected = integrateDrop(nozzle, cfg.nozzle.jet.exit_speed_m_s, cfg.nozzle.jet.drag_time_s,
+                                                   [&](const Eigen::Vector3d& p) { return p.x() >= nozzle.translation().x() + ahead; }, wind);
+    EXPECT_LT((*hit - expected).norm(), 2e-3) << wind.transpose();
+    largest_shift = std::max(largest_shift, (*hit - *still).norm());
+  }
+  EXPECT_GT(largest_shift, 0.07);
+  // A headwind stronger than the jet turns the drops back before they get there.
+  const JetModel jet = cfg.nozzle.jet;
+  EXPECT_FALSE(jet.flightTo(Eigen::Vector3d(2.0, 0, 0), Eigen::Vector3d(-6, 0, 0), 1.5));
+  EXPECT_TRUE(jet.flightTo(Eigen::Vector3d(2.0, 0, 0), Eigen::Vector3d(3, 0, 0), 1.5));  // a tailwind carries them
+}
+
+TEST(JetModel, BodyHitFollowsTheLeanAndTheBodysVelocity) {
+  // A UAV leans to accelerate (4 deg of pitch for 0.7 m/s^2) and its drops leave with its
+  // velocity: both move the hit by centimetres at 1.8 m, a good part of the opening's 0.15 m.
+  const auto cfg = loadOnboardConfig(kOnboard / "m210.yaml").fire;
+  const Pose3 mount = cfg.nozzle.pose.pose();
+  const double ahead = 1.8;
+  const Eigen::Vector3d fire(mount.translation().x() + ahead, 0, 0);
+  const Eigen::Matrix3d pitched = Eigen::AngleAxisd(4.0 * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d carrier(0, 0.6, 0);
+  const auto hit = bodyJetHit(cfg, fire, Eigen::Vector3d::Zero(), carrier, pitched);
+  ASSERT_TRUE(hit);
+  Pose3 tilted = Pose3::Identity();
+  tilted.linear() = pitched;
+  const Pose3 nozzle = tilted * mount;
+  // The reference: a drop from the tilted nozzle, its velocity plus the body's.
+  Eigen::Vector3d p = nozzle.translation(), v = nozzle.linear().col(0) * cfg.nozzle.jet.exit_speed_m_s + carrier;
+  for (int i = 0; i < 1'000'000 && p.x() < fire.x(); ++i) {
+    v += (Eigen::Vector3d(0, 0, -9.81) - v / cfg.nozzle.jet.drag_time_s) * 1e-5;
+    p += v * 1e-5;
+  }
+  EXPECT_LT((*hit - p).norm(), 2e-3);
+  const auto level = bodyJetHit(cfg, fire);
+  ASSERT_TRUE(level);
+  EXPECT_LT(hit->z() - level->z(), -0.1);  // nose down: lower
+  EXPECT_GT(hit->y() - level->y(), 0.05);  // carried along
 }
 
 TEST(JetModel, UavZoneIsWhereTheJetCrossesTheFiresDistance) {

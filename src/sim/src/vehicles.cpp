@@ -32,12 +32,13 @@ void UavDynamics::takeOff() {
   if (mode_ != Mode::Landed) return;
   mode_ = Mode::TakingOff;
   takeoff_target_z_ = position_.z() + params_.takeoff_height;
+  hold_at_ = position_.head<2>();
 }
 
 void UavDynamics::land() {
   if (mode_ == Mode::Flying || mode_ == Mode::TakingOff) {
     mode_ = Mode::Landing;
-    landing_at_ = position_.head<2>();
+    hold_at_ = position_.head<2>();
   }
 }
 
@@ -53,10 +54,11 @@ void UavDynamics::step(double dt, const Eigen::Vector3d& gust, double ground_z) 
   double target_yaw_rate = commanded_yaw_rate_;
   if (mode_ == Mode::TakingOff) {
     target = {0, 0, params_.takeoff_speed};
+    target.head<2>() = params_.auto_hold_gain_1_s * (hold_at_ - position_.head<2>());
     target_yaw_rate = 0;
   } else if (mode_ == Mode::Landing) {
     target = {0, 0, -params_.landing_speed};
-    target.head<2>() = params_.landing_hold_gain_1_s * (landing_at_ - position_.head<2>());
+    target.head<2>() = params_.auto_hold_gain_1_s * (hold_at_ - position_.head<2>());
     target_yaw_rate = 0;
   }
   const Eigen::Vector3d before = velocity_;

@@ -310,23 +310,35 @@ TEST(Vehicles, UavFollowsItsLagAndLimits) {
   EXPECT_GT(rollPitchYawOf(uav.pose().linear()).pitch, -1e-9);  // no nose-up while holding speed
 }
 
+// How far a UAV drifts from where its automatic take-off (or, after a calm take-off, landing)
+// began in a steady 3 m/s gust (0.9 m/s through the velocity loop), with the hold's gain.
+double autoFlightDrift(double hold_gain, bool landing) {
+  UavDynamicsParams p;
+  p.auto_hold_gain_1_s = hold_gain;
+  UavDynamics uav(p, {0, 0, 0}, 0);
+  const Eigen::Vector3d gust(3, 0, 0);
+  uav.takeOff();
+  for (int i = 0; i < 3000 && uav.mode() != UavDynamics::Mode::Flying; ++i) uav.step(0.01, landing ? Eigen::Vector3d::Zero() : gust, 0);
+  EXPECT_EQ(uav.mode(), UavDynamics::Mode::Flying);
+  if (!landing) return uav.position().head<2>().norm();
+  const Eigen::Vector2d start = uav.position().head<2>();
+  uav.land();
+  for (int i = 0; i < 3000 && uav.mode() != UavDynamics::Mode::Landed; ++i) uav.step(0.01, gust, 0);
+  EXPECT_EQ(uav.mode(), UavDynamics::Mode::Landed);
+  return (uav.position().head<2>() - start).norm();
+}
+
 TEST(Vehicles, TheAutomaticLandingHoldsItsPlaceInAGust) {
-  // A steady 3 m/s gust (0.9 m/s through the velocity loop) for the whole descent from 4 m: the
-  // landing's hold keeps it within half a metre of where it began; without it, it drifts metres.
-  auto drift = [](double hold_gain) {
-    UavDynamicsParams p;
-    p.landing_hold_gain_1_s = hold_gain;
-    UavDynamics uav(p, {0, 0, 0}, 0);
-    uav.takeOff();
-    for (int i = 0; i < 1000 && uav.mode() != UavDynamics::Mode::Flying; ++i) uav.step(0.01, Eigen::Vector3d::Zero(), 0);
-    const Eigen::Vector2d start = uav.position().head<2>();
-    uav.land();
-    for (int i = 0; i < 3000 && uav.mode() != UavDynamics::Mode::Landed; ++i) uav.step(0.01, Eigen::Vector3d(3, 0, 0), 0);
-    EXPECT_EQ(uav.mode(), UavDynamics::Mode::Landed);
-    return (uav.position().head<2>() - start).norm();
-  };
-  EXPECT_LT(drift(2.0), 0.5);
-  EXPECT_GT(drift(0.0), 2.0);
+  // For the whole descent from 4 m: within half a metre of where it began; without, metres off.
+  EXPECT_LT(autoFlightDrift(2.0, true), 0.5);
+  EXPECT_GT(autoFlightDrift(0.0, true), 2.0);
+}
+
+TEST(Vehicles, TheAutomaticTakeOffHoldsItsPlaceInAGust) {
+  // While climbing to the take-off height: the gusty bench's UAVs drifted 2 m into the tower
+  // before their first command. A proportional hold stands off push / gain = 0.45 m.
+  EXPECT_LT(autoFlightDrift(2.0, false), 0.6);
+  EXPECT_GT(autoFlightDrift(0.0, false), 1.0);
 }
 
 TEST(Vehicles, UgvRespectsItsLimits) {

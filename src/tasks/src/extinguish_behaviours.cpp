@@ -217,7 +217,9 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   confirm_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.position_max_speed_m_s};
   confirm_ref_.reset();
   pumped_s_ = 0;
-  last_step_ = last_in_reach_ = now;
+  last_step_ = last_in_reach_ = last_command_ = now;
+  commanded_.setZero();
+  velocity_estimate_.setZero();
   seen_from_.reset();
 }
 
@@ -228,6 +230,11 @@ double UavWaterBehaviour::standoffHold(double dt) {
 }
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
+  // The autopilot follows the command behind a first-order lag: the drops leave with that.
+  const double dt = std::clamp(toSeconds(now - last_command_), 0.0, 1.0);
+  last_command_ = now;
+  velocity_estimate_ += (commanded_ - velocity_estimate_) * -std::expm1(-dt / facade_.autopilot_lag_s);
+  commanded_ = v;
   msgs::VelocityCommand c;
   c.header.stamp = now;
   c.header.frame_id = "base_link";
@@ -239,7 +246,8 @@ void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_r
 TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, FireExtinguishResult& result) {
   const auto fire = view_.fire("front", target_);
   feedback.fire_in_view = fire.has_value();
-  const Pose3 level = yawOnly(platform_.state().pose);
+  const PlatformState state = platform_.state();
+  const Pose3 level = yawOnly(state.pose);
   // The target follows the fire as it is seen (along the image axes the border does not cut), so
   // its blob is still the one asked for when the goal's estimate was off by more than the gate.
   if (fire)
@@ -281,15 +289,24 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     command(now, Eigen::Vector3d::Zero(), 0);
     return TaskStep::Succeeded;
   }
-  // Facade, with the jet's miss from the view: the servo runs in metres on it, at the pose's rate,
-  // and holds on the target while a gust takes the fire out of view; the pump runs with the miss
-  // under pump_tolerance_m and the fire in view.
-  if (const auto miss = is_indoor_ ? std::nullopt : view_.jetMiss("front", target_)) {
+  // With the jet's miss from the view the servo runs in metres on it, at the pose's rate, and
+  // holds on the target while a gust takes the fire out of view; the pump runs with the miss
+  // under the tolerance and the fire in view. Facade: across and up in body y and z, the attack
+  // distance held in x. Indoors (the drops fly sheltered under the slab): yaw across, climb in
+  // height.
+  const JetFlightConditions flight{is_indoor_ ? std::nullopt : state.wind, velocity_estimate_};
+  if (const auto miss = view_.jetMiss("front", target_, flight)) {
     if (fire) last_seen_ = now;
     last_in_reach_ = now;
-    const Eigen::Vector3d v = metric_servo_(-*miss, dt);
-    command(now, Eigen::Vector3d(standoffHold(dt), v.y(), v.z()), 0);
-    const bool on = fire && miss->norm() < facade_.pump_tolerance_m;
+    if (is_indoor_) {
+      const double ahead = std::max(0.5, (level.inverse() * target_).x());
+      command(now, Eigen::Vector3d(0, 0, clampAbs(-indoor_.climb_gain_1_s * miss->z(), indoor_.max_climb_m_s)),
+              clampAbs(-indoor_.yaw_gain_1_s * miss->y() / ahead, indoor_.max_yaw_rate_rad_s));
+    } else {
+      const Eigen::Vector3d v = metric_servo_(-*miss, dt);
+      command(now, Eigen::Vector3d(standoffHold(dt), v.y(), v.z()), 0);
+    }
+    const bool on = fire && miss->norm() < (is_indoor_ ? indoor_.pump_tolerance_m : facade_.pump_tolerance_m);
     locked_ = on ? locked_ + 1 : 0;
     if (phase_ == Phase::Centre && locked_ >= lock_frames) {
       phase_ = Phase::Eject;
@@ -297,7 +314,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     }
     ext_.pump(phase_ == Phase::Eject && on);
     if (phase_ == Phase::Eject && on) pumped_s_ += dt;
-    if (!fire && toSeconds(now - last_seen_) > facade_.lost_s) {
+    if (!fire && toSeconds(now - last_seen_) > (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) {
       ext_.pump(false);
       result.message = std::string(name) + ": the fire left the image";
       return TaskStep::Aborted;

@@ -371,7 +371,7 @@ struct JetWorld : World {
     if (f->cut_right) seen.y() += clip_bias_m;
     return seen;
   }
-  std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d& target) const override {
+  std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d& target, const JetFlightConditions&) const override {
     const Eigen::Vector3d t = body(target);
     return Eigen::Vector3d(0, -t.y(), -t.z());
   }
@@ -399,6 +399,35 @@ TEST(Extinguish, FacadeAimCorrectsAGoalEstimateOffToTheSideThoughTheBlobIsAlways
   EXPECT_EQ(s, TaskStep::Succeeded) << r.message;
   EXPECT_GT(pumped_on, 10.0);  // most of the 20 s, on the fire (the top cut leaves its height to the estimate)
   EXPECT_LT(pumped_off, 0.5);
+}
+
+TEST(Extinguish, FacadeJetIsModelledInTheStationsWindWithTheUavsOwnVelocity) {
+  // The drops fly in the mean wind the station relays and leave with the UAV's velocity, which
+  // the behaviour knows as its commands behind the autopilot's lag.
+  struct Recording : JetWorld {
+    mutable std::vector<JetFlightConditions> seen;
+    std::optional<Eigen::Vector3d> jetMiss(const std::string& c, const Eigen::Vector3d& t, const JetFlightConditions& j) const override {
+      seen.push_back(j);
+      return JetWorld::jetMiss(c, t, j);
+    }
+  } w;
+  w.fire_at = Eigen::Vector3d(2.4, 0.0, 3.0);
+  w.position = Eigen::Vector3d(0, 0.5, 2.9);  // 0.5 m to the side: the servo moves across
+  w.wind = Eigen::Vector3d(2.0, 1.0, 0.0);
+  UavServoParams p;
+  p.eject_s = 5;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 10, r, [] {});
+  ASSERT_FALSE(w.seen.empty());
+  double fastest = 0;
+  for (const auto& c : w.seen) {
+    ASSERT_TRUE(c.wind);
+    EXPECT_EQ(*c.wind, *w.wind);
+    fastest = std::max(fastest, std::abs(c.carrier_velocity_body.y()));
+  }
+  EXPECT_GT(fastest, 0.1);                       // moving across towards the fire
+  EXPECT_LT(fastest, p.position_max_speed_m_s);  // never more than it commanded
 }
 
 TEST(Extinguish, PumpStopsWhenTheFireLeavesTheZoneAndResumesWhenBack) {

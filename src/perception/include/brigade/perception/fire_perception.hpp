@@ -28,6 +28,10 @@ struct FirePerceptionParams {
   /// flame apart from its plate); two fires closer than this cannot be told apart.
   double merge_distance_m = 0.6;
   double target_radius_m = 0.5;   ///< blobs this close to a target fire are that fire (blobOf)
+  /// With none that close, the nearest blob this close is: a goal's estimate can be 0.8 m off
+  /// (grand seed 9, a facade fire first seen along its wall), and the attack's square manoeuvre
+  /// passed the fire without taking it for its own.
+  double target_search_m = 1.0;
   void visit(ParamVisitor& v) {
     v.group("segmentation", segmentation, "thermal segmentation");
     v.group("range", range, "range association");
@@ -35,6 +39,7 @@ struct FirePerceptionParams {
     v.value("max_view_range_m", max_view_range_m, "a track farther away is not in a camera's view [m]", positive<double>());
     v.value("merge_distance_m", merge_distance_m, "blobs measured closer than this are one fire [m]", {.min = 0.0});
     v.value("target_radius_m", target_radius_m, "blobs this close to a target fire are that fire [m]", positive<double>());
+    v.value("target_search_m", target_search_m, "with none that close, the nearest blob this close is [m]", positive<double>());
   }
 };
 

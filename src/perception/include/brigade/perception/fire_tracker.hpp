@@ -5,11 +5,14 @@
 //  - it was measured in at least `confirm_frames` of its last `confirm_window` frames in view,
 //    over at least `min_track_seconds` (noise and transients do not persist; the time is also
 //    what gives the motion test below its power against per-frame pose noise),
-//  - its measurements agree with one fixed point: their weighted residual sum against the fused
-//    position is below the 99 % chi-square quantile for its 3(n-1) degrees of freedom, and a
-//    constant-velocity fit of the same measurements finds no velocity (99 % chi-square with 3
-//    dof): a hot object on a moving vehicle drifts, and fails the second long before the first,
-//    even while it stays inside the association gate,
+//  - its measurements of the last `consistency_window_s` (at least N of them, over at least
+//    `min_track_seconds` and `min_baseline_m`) agree with one fixed point: their
+//    weighted residual sum against their fused position is below the 99 % chi-square quantile
+//    for its 3(n-1) degrees of freedom, and a constant-velocity fit of the same measurements
+//    finds no velocity (99 % chi-square with 3 dof): a hot object on a moving vehicle drifts, and
+//    fails the second long before the first, even while it stays inside the association gate.
+//    A window, not the whole track: a few early measurements from far off (their covariance
+//    optimistic) otherwise fail both tests for good, however many good ones follow,
 //  - and it was seen from viewpoints at least `min_baseline_m` apart: a sun glint moves with the
 //    viewpoint (the specular point follows the camera), so it only shows once the camera moves;
 //    the paper's confirmation motions (a square parallel to the wall, a sweep over the ground)
@@ -22,7 +25,9 @@
 // R^-1 z to y, which is exact for a static fire and makes the fusion order-independent.
 
 #include <cstdint>
+#include <deque>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,8 +48,12 @@ struct FireTrackerParams {
   int confirm_window = 8;          ///< out of its last this many frames in view
   double min_baseline_m = 0.5;     ///< the camera moved at least this much while seeing it
   double min_track_seconds = 1.0;  ///< from its first to its latest measurement
+  double consistency_window_s = 5.0;  ///< the still-fire tests judge the measurements of this last span
   double min_area_m2 = 0.02;       ///< smaller hot spots (with a known range) are not fires
-  double min_position_std_m = 0.05;  ///< floor of a track's covariance (shared pose error)
+  /// Floor of a track's covariance (the pose error all frames share); and no tighter than the
+  /// smallest shared error of its measurements (FireMeasurement::shared_sigma_m: trial2 seed 4
+  /// confirmed a fire from 28 m, 0.85 m off, and the M600 went there first).
+  double min_position_std_m = 0.05;
   int drop_after_misses = 15;      ///< tentative tracks unseen this many frames in view go
   double min_temperature_celsius = 0;  ///< measurements of cooler blobs are ignored
   // Kind from the position against the prior map.
@@ -59,6 +68,8 @@ struct FireTrackerParams {
     v.value("confirm_window", confirm_window, "out of its last this many frames", {.min = 1});
     v.value("min_baseline_m", min_baseline_m, "viewpoints of a confirmed track span at least this [m]", {.min = 0.0});
     v.value("min_track_seconds", min_track_seconds, "a confirmed track was measured over at least this [s]", {.min = 0.0});
+    v.value("consistency_window_s", consistency_window_s, "the still-fire tests use the measurements of this last span [s]", positive<double>());
+    v.check(consistency_window_s >= min_track_seconds, "consistency_window_s", "must be at least min_track_seconds");
     v.value("min_area_m2", min_area_m2, "measurements of smaller blobs are ignored [m^2]", {.min = 0.0});
     v.value("min_position_std_m", min_position_std_m, "no track axis is reported tighter than this [m]", {.min = 0.0});
     v.value("drop_after_misses", drop_after_misses, "tentative tracks missed this many frames are dropped", {.min = 1});
@@ -77,13 +88,15 @@ struct FireTrack {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  ///< Y = P^-1
   Eigen::Vector3d information_vector = Eigen::Vector3d::Zero();  ///< y = Y x
   std::uint32_t observations = 0;
-  double weighted_sq_sum = 0;    ///< sum of z^T R^-1 z over the measurements
   Eigen::Vector3d first_camera_position = Eigen::Vector3d::Zero();
   double baseline_m = 0;         ///< farthest camera position from the first one
-  /// Information form of the constant-velocity fit [x, v] (v in m/s since first_seen), with a
-  /// weak prior on v so a single instant is well posed.
-  Eigen::Matrix<double, 6, 6> motion_information = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> motion_vector = Eigen::Matrix<double, 6, 1>::Zero();
+  struct Measured {
+    Time stamp;
+    Eigen::Vector3d position;
+    Eigen::Matrix3d information;  ///< R^-1
+    Eigen::Vector3d camera_position;
+  };
+  std::deque<Measured> recent_measurements;  ///< those of the last consistency_window_s, oldest first
   std::uint32_t recent = 0;      ///< bit i: measured i frames in view ago (bit 0: the latest)
   int misses = 0;                ///< consecutive frames in view without a measurement
   bool confirmed = false;
@@ -91,15 +104,21 @@ struct FireTrack {
   Eigen::Vector3d last_camera_position = Eigen::Vector3d::Zero();
   Time first_seen, last_seen;
   double min_std_m = 0;          ///< covariance floor (FireTrackerParams::min_position_std_m)
+  double best_shared_sigma_m = std::numeric_limits<double>::infinity();  ///< smallest shared_sigma_m measured
 
   Eigen::Vector3d position() const;
-  /// Y^-1 with every eigenvalue at least min_std_m^2.
+  /// Y^-1 with every eigenvalue at least min_std_m and best_shared_sigma_m (once a measurement
+  /// had a range).
   Eigen::Matrix3d covariance() const;
-  /// sum (z - x)^T R^-1 (z - x) over the measurements at the fused x: chi-square with
+  /// sum (z - x)^T R^-1 (z - x) over the recent measurements at their fused x: chi-square with
   /// 3(n - 1) degrees of freedom for a fire that stays put.
   double residualChi2() const;
-  /// v^T Cov(v)^-1 v of the constant-velocity fit: chi-square with 3 dof for a still fire.
+  /// v^T Cov(v)^-1 v of the constant-velocity fit of the recent measurements (with a weak prior
+  /// on v, so a single instant is well posed): chi-square with 3 dof for a still fire.
   double velocityChi2() const;
+  /// Of the recent measurements: the farthest camera position from the first one, and the span [s].
+  double recentBaseline() const;
+  double recentSeconds() const;
 };
 
 class FireTracker {

@@ -6,6 +6,7 @@
 // ellipsoid along the ray (range uncertainty of the source used) and across it (pixel and
 // attitude uncertainty times range), plus the robot's position uncertainty.
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -48,7 +49,13 @@ struct RangeParams {
   double no_range_default_m = 10.0;     ///< distance put along the ray then
   double pixel_sigma_px = 1.0;          ///< centroid noise, added to the blob's own extent
   double max_map_ray_m = 40.0;
+  /// The pose's yaw and the camera's mounting err alike in every frame from one viewpoint: this
+  /// times the range, stretched by 1 + tan(incidence) along a ray that meets its surface at a
+  /// grazing angle, is the part of a measurement's error that averaging frames does not shrink
+  /// (grand seed 9: seven frames from 7 m, 68 deg off the wall's normal, were 0.76 m off) [rad].
+  double shared_angle_sigma_rad = 0.02;
   void visit(ParamVisitor& v) {
+    v.value("shared_angle_sigma_rad", shared_angle_sigma_rad, "angle error every frame from a viewpoint shares [rad]", {.min = 0.0, .max = 0.5});
     v.value("margin_px", margin_px, "LIDAR points within this many pixels of a blob count [px]", {.min = 0, .max = 50});
     v.value("min_points", min_points, "fewest LIDAR points on a blob for a LIDAR range", {.min = 1});
     v.value("min_range_m", min_range_m, "nearest LIDAR return used [m]", {.min = 0.0});
@@ -83,6 +90,9 @@ std::optional<LidarRange> lidarRange(const FireBlob& blob, const Segmentation& s
 /// Amanatides-Woo); nothing within `max_range_m` or outside the grid.
 std::optional<double> castRay(const map::VoxelGrid& grid, const Eigen::Vector3d& origin,
                               const Eigen::Vector3d& unit_direction, double max_range_m);
+/// |cos| of the angle between a unit ray and the normal of the voxel face it enters at `range_m`
+/// (the axis along which the cell changes there); 1 when that cannot be told.
+double faceIncidenceCosine(const map::VoxelGrid& grid, const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_direction, double range_m);
 
 enum class RangeSource { Lidar, Map, Ground, None };
 const char* toString(RangeSource source);
@@ -103,6 +113,9 @@ struct FireMeasurement {
   Eigen::Vector3d camera_position = Eigen::Vector3d::Zero();  ///< where it was seen from (map)
   double range_m = 0;
   RangeSource source = RangeSource::None;
+  /// The part of its error every frame from this viewpoint shares (RangeParams::
+  /// shared_angle_sigma_rad); infinite without a range.
+  double shared_sigma_m = std::numeric_limits<double>::infinity();
   double peak_celsius = 0;
   int area_px = 0;
   double area_m2 = 0;  ///< the blob's size on the surface (facing the camera); 0 without a range
@@ -135,9 +148,10 @@ const FireBlob* blobOfTarget(const Segmentation& seg, const CameraModel& camera,
 /// The target fire as the image shows it: every blob whose centroid lies within `radius_m` of the
 /// target (measured in the image at the target's depth) combined into one, since a fire can show
 /// as several (its plate split by the water opening, its flame); without any there, the nearest
-/// blob within `max_distance_px`. Nothing when the target is behind the camera or no blob fits.
+/// blob within `search_radius_m` at that depth, or within `max_distance_px`, whichever is wider.
+/// Nothing when the target is behind the camera or no blob fits.
 std::optional<FireBlob> fireOfTarget(const Segmentation& seg, const CameraModel& camera,
                                      const Eigen::Isometry3d& T_map_camera, const Eigen::Vector3d& target_map,
-                                     double radius_m, double max_distance_px);
+                                     double radius_m, double search_radius_m, double max_distance_px);
 
 }  // namespace brigade::perception

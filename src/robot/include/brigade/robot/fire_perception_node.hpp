@@ -60,7 +60,8 @@ class FirePerceptionNode final : public tasks::FireTrackSource, public tasks::Th
   void rememberDryPlate(const std::string& camera, const Eigen::Vector3d& target_map) override;
   bool learnFromWetSpot(const std::string& camera, const Eigen::Vector3d& target_map) override;
   std::optional<Eigen::Vector3d> fireSeenInMap(const std::string& camera, const Eigen::Vector3d& target_map) const override;
-  std::optional<Eigen::Vector3d> jetMiss(const std::string& camera, const Eigen::Vector3d& target_map) const override;
+  std::optional<Eigen::Vector3d> jetMiss(const std::string& camera, const Eigen::Vector3d& target_map,
+                                         const tasks::JetFlightConditions& conditions) const override;
 
   /// The aim correction learned from wet spots (pan, tilt) [rad].
   Eigen::Vector2d aimCorrection() const { return aim_correction_; }

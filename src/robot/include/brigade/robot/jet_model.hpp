@@ -6,7 +6,8 @@
 // The jet: drops leave the nozzle along its x axis at `exit_speed_m_s` and relax to still air
 // with time constant `drag_time_s` (linear drag), so the stream drops faster than a vacuum
 // parabola and its reach is short: x(t) = v_h tau (1 - e^(-t/tau)),
-// z(t) = tau (v_z + g tau)(1 - e^(-t/tau)) - g tau t.
+// z(t) = tau (v_z + g tau)(1 - e^(-t/tau)) - g tau t. In wind w the drops relax to the moving
+// air instead: p(t) = u t + (v0 - u) tau (1 - e^(-t/tau)), u = w - g tau z.
 
 #include <optional>
 #include <string>
@@ -60,6 +61,10 @@ struct JetModel {
   double target_opening_m = 0.3; ///< side of the square opening that takes the water
   /// Height gained after `horizontal_m` for a launch at `elevation_rad`; nothing beyond reach.
   std::optional<double> heightAt(double elevation_rad, double horizontal_m) const;
+  /// Where a drop launched at `launch` [m/s] in air moving at `wind` [m/s] (both in one level
+  /// frame, z up) is, from its launch point, once it has gone `ahead_m` along x; nothing if it
+  /// never gets that far (a headwind turns it back).
+  std::optional<Eigen::Vector3d> flightTo(const Eigen::Vector3d& launch, const Eigen::Vector3d& wind, double ahead_m) const;
   void visit(ParamVisitor& v);
 };
 
@@ -91,8 +96,14 @@ struct JetAim {
 };
 
 /// For a body-mounted nozzle: where the jet crosses the distance of `fire_body` ahead (level body
-/// frame, x forward, z up); nothing for a nozzle on the pan & tilt unit or beyond the jet's reach.
-std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body);
+/// frame, x forward, z up), in still air or in the mean wind `wind_body`, the drops leaving with
+/// the body's velocity `carrier_body` (same frame), the body tilted by `tilt` (its roll and pitch:
+/// a UAV leans to accelerate, and 1 deg of pitch moves the hit 3 cm at 1.8 m); nothing for a
+/// nozzle on the pan & tilt unit or beyond the jet's reach.
+std::optional<Eigen::Vector3d> bodyJetHit(const FireOnboardConfig& config, const Eigen::Vector3d& fire_body,
+                                          const Eigen::Vector3d& wind_body = Eigen::Vector3d::Zero(),
+                                          const Eigen::Vector3d& carrier_body = Eigen::Vector3d::Zero(),
+                                          const Eigen::Matrix3d& tilt = Eigen::Matrix3d::Identity());
 
 /// The lock-on zone for a fire at `fire_body` (in the level body frame: x forward, z up): for a
 /// body-mounted nozzle, where the jet crosses the fire's distance ahead (the servo moves the

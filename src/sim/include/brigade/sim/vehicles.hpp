@@ -22,9 +22,10 @@ struct UavDynamicsParams {
   double takeoff_height = 1.2;        ///< DJI's automatic take-off climbs to this height [m]
   double takeoff_speed = 1.0;
   double landing_speed = 0.5;
-  /// The automatic landing holds its place over the ground (a DJI's downward vision sensors):
-  /// horizontal speed per metre of drift from where it began; 0: it drifts with the gusts [1/s].
-  double landing_hold_gain_1_s = 2.0;
+  /// The automatic take-off and landing hold their place over the ground (a DJI's downward vision
+  /// sensors): horizontal speed per metre of drift from where they began; 0: they drift with the
+  /// gusts [1/s].
+  double auto_hold_gain_1_s = 2.0;
   double gust_response = 0.3;  ///< fraction of the gust velocity the velocity loop lets through
   double radius_m = 0.6;       ///< collision sphere
   /// The attitude loop's lag: the tilt follows the acceleration it produces this much later (a
@@ -39,7 +40,7 @@ struct UavDynamicsParams {
     v.value("takeoff_height", takeoff_height, "height of the automatic take-off [m]", positive<double>());
     v.value("takeoff_speed", takeoff_speed, "climb speed of the automatic take-off [m/s]", positive<double>());
     v.value("landing_speed", landing_speed, "descent speed of the automatic landing [m/s]", positive<double>());
-    v.value("landing_hold_gain_1_s", landing_hold_gain_1_s, "automatic landing: speed per metre of drift from where it began [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("auto_hold_gain_1_s", auto_hold_gain_1_s, "automatic take-off and landing: speed per metre of drift from where they began [1/s]", {.min = 0.0, .max = 10.0});
     v.value("gust_response", gust_response, "fraction of gusts not rejected", {.min = 0.0, .max = 1.0});
     v.value("radius_m", radius_m, "collision radius [m]", positive<double>());
     v.value("attitude_time_constant_s", attitude_time_constant_s, "lag of the tilt behind the acceleration [s]", {.min = 0.0, .max = 2.0});
@@ -77,7 +78,7 @@ class UavDynamics {
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();
   double yaw_, yaw_rate_ = 0, commanded_yaw_rate_ = 0;
   double takeoff_target_z_ = 0;
-  Eigen::Vector2d landing_at_ = Eigen::Vector2d::Zero();  ///< where the automatic landing began
+  Eigen::Vector2d hold_at_ = Eigen::Vector2d::Zero();  ///< where the automatic take-off or landing began
 };
 
 struct UgvDynamicsParams {

@@ -51,6 +51,13 @@ struct LockOnZone {
   bool contains(const Eigen::Vector2d& p) const { return ((p - center).cwiseAbs().array() <= half_size.array()).all(); }
 };
 
+/// What a body nozzle's drops fly in besides gravity: the air's mean motion and the nozzle's
+/// own velocity (the drops leave with the UAV's, which a servo in gusts makes up to 1 m/s).
+struct JetFlightConditions {
+  std::optional<Eigen::Vector3d> wind;                          ///< map axes, the station's mean; nothing: still air
+  Eigen::Vector3d carrier_velocity_body = Eigen::Vector3d::Zero();  ///< level body axes [m/s]
+};
+
 class ThermalFireView {
  public:
   virtual ~ThermalFireView() = default;
@@ -69,9 +76,12 @@ class ThermalFireView {
   virtual std::optional<Eigen::Vector3d> fireSeenInMap(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
   /// Body-mounted nozzles: where the jet passes the fire at `target_map` from the latest pose,
   /// less the fire (level body frame; x is zero): the miss a servo in metres drives to zero at the
-  /// pose's rate, with neither the blob's noise nor the flame above the opening in the loop.
-  /// Nothing beyond the jet's reach (and from views without a jet model).
-  virtual std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d&) const { return std::nullopt; }
+  /// pose's rate, with neither the blob's noise nor the flame above the opening in the loop, for
+  /// drops flying in `conditions`. Nothing beyond the jet's reach (and from views without a jet
+  /// model).
+  virtual std::optional<Eigen::Vector3d> jetMiss(const std::string&, const Eigen::Vector3d&, const JetFlightConditions&) const {
+    return std::nullopt;
+  }
 
   // Pan & tilt units (the camera rides on the unit with the hose).
   /// The joints (pan, tilt) that put the jet on the fire at `target_map`, from its blob's
@@ -158,7 +168,9 @@ struct UavServoParams {
   double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
   double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
   double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
+  double autopilot_lag_s = 0.4;     ///< facade: the velocity loop's lag (the drops leave with the UAV's velocity)
   void visit(ParamVisitor& v) {
+    v.value("autopilot_lag_s", autopilot_lag_s, "facade: first-order lag of the autopilot's velocity loop [s]", positive<double>());
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
     v.value("integral_1_s", integral_1_s, "facade: integral over proportional gain of the servo in metres [1/s]", {.min = 0.0, .max = 10.0});
     v.value("position_gain_1_s", position_gain_1_s, "facade: body speed per metre of the jet's miss [1/s]", positive<double>());
@@ -189,7 +201,16 @@ struct UavIndoorParams {
   double eject_s = 40;
   double lost_s = 3.0;
   int lock_frames = 3;
+  /// With a view that gives the jet's miss (ThermalFireView::jetMiss) the servo runs on it, yaw
+  /// across and climb for height: at 2.3 m the plate fills the image's height and its blob is cut,
+  /// and a cut centroid in the lock-on zone put the water 0.13 m low (the bench's calm indoor runs).
+  double yaw_gain_1_s = 2.0;        ///< yaw rate per radian of the miss seen from the nozzle [1/s]
+  double climb_gain_1_s = 2.0;      ///< climb rate per metre of the miss's height [1/s]
+  double pump_tolerance_m = 0.1;    ///< pumps with the miss under this (the opening is 0.3 m)
   void visit(ParamVisitor& v) {
+    v.value("yaw_gain_1_s", yaw_gain_1_s, "with the jet's miss: yaw rate per radian of it [1/s]", positive<double>());
+    v.value("climb_gain_1_s", climb_gain_1_s, "with the jet's miss: climb rate per metre of its height [1/s]", positive<double>());
+    v.value("pump_tolerance_m", pump_tolerance_m, "with the jet's miss: pump with it under this [m]", positive<double>());
     v.value("gain_rad_s_per_px", gain_rad_s_per_px, "yaw rate per pixel of error [rad/s/px]", positive<double>());
     v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
     v.value("gain_m_s_per_px", gain_m_s_per_px, "climb rate per pixel of vertical error [m/s/px]", positive<double>());
@@ -329,7 +350,9 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   double standoffHold(double dt);
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   control::PiServo metric_servo_;
-  Time last_step_, last_in_reach_;
+  Time last_step_, last_in_reach_, last_command_;
+  Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();          ///< the last velocity command (level body)
+  Eigen::Vector3d velocity_estimate_ = Eigen::Vector3d::Zero();  ///< what the autopilot flies of it now
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
 };
 

@@ -24,7 +24,11 @@ class FireTrackSource {
 };
 
 struct FireDetectionParams {
-  double max_position_std_m = 0.5;  ///< a track is confirmed when sqrt(max eigenvalue) is below this
+  /// A track is confirmed when sqrt(max eigenvalue) is below this. Perception floors a track's
+  /// deviation at 0.02 rad x the nearest range it was seen from, so this also waits for a fire
+  /// seen within 15 m (grand seed 9: a facade fire taken from 20 m, 0.76 m off, was not found
+  /// again from the attack point).
+  double max_position_std_m = 0.3;
   std::uint32_t min_observations = 5;
   void visit(ParamVisitor& v) {
     v.value("max_position_std_m", max_position_std_m, "a track is confirmed below this position standard deviation [m]", positive<double>());
