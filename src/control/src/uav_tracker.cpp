@@ -83,9 +83,10 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
     const Eigen::Vector3d back = params_.cross_track_gain_1_s * (at.closest - p);
     desired = saturate(along + back, params_.max_horizontal_m_s, params_.max_vertical_m_s);
   }
-  // The ramp up: the command changes by at most a * dt per call (as one vector, keeping its
-  // direction of change).
-  const double step = params_.max_acceleration_m_s2 * std::max(dt, 0.0);
+  // The ramp: the command changes by at most a * dt per call (as one vector, keeping its
+  // direction of change), faster when it slows down or turns away from the current one.
+  const bool braking = desired.dot(last_) < last_.squaredNorm();
+  const double step = (braking ? std::max(params_.max_braking_m_s2, params_.max_acceleration_m_s2) : params_.max_acceleration_m_s2) * std::max(dt, 0.0);
   const Eigen::Vector3d change = desired - last_;
   last_ += change.norm() > step ? Eigen::Vector3d(change * (step / change.norm())) : change;
   if (out.status == TrackingStatus::GoalReached) last_.setZero();

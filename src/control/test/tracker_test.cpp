@@ -110,7 +110,7 @@ TEST(UavTracker, FollowsA3DPathWithinItsLimitsAndStops) {
   EXPECT_TRUE(r.reached);
   EXPECT_LE(r.max_h, 2.0 + 1e-9);
   EXPECT_LE(r.max_v, 1.0 + 1e-9);
-  EXPECT_LE(r.max_dv, 1.5 + 1e-6);
+  EXPECT_LE(r.max_dv, 3.0 + 1e-6);  // ramps up at 1.5 m/s^2, slows down and turns at up to 3
   EXPECT_LT(r.worst_after_settling, 0.6);  // the carrot cuts the two corners
   EXPECT_NEAR((r.final_pose.translation() - Eigen::Vector3d(0, 8, 6)).norm(), 0.0, 0.3 + 1e-9);
 }

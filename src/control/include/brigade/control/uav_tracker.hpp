@@ -32,6 +32,10 @@ struct UavTrackerParams {
   double max_horizontal_m_s = 2.0;
   double max_vertical_m_s = 1.0;
   double max_acceleration_m_s2 = 1.5;
+  /// Slowing down or turning away ramps at this instead (the autopilot's limit is 3 m/s^2):
+  /// handed over at 2.6 m/s towards a wall 2.6 m off, the ramp-up's rate took 1.5 s to stop the
+  /// M600's approach and it met the wall (trial1 seed 4).
+  double max_braking_m_s2 = 3.0;
   double max_yaw_rate_rad_s = 0.8;
   double yaw_gain = 1.5;
   double goal_tolerance_m = 0.3;
@@ -45,6 +49,7 @@ struct UavTrackerParams {
     v.value("max_horizontal_m_s", max_horizontal_m_s, "horizontal speed limit per axis [m/s]", positive<double>());
     v.value("max_vertical_m_s", max_vertical_m_s, "vertical speed limit [m/s]", positive<double>());
     v.value("max_acceleration_m_s2", max_acceleration_m_s2, "trapezoidal profile acceleration [m/s^2]", positive<double>());
+    v.value("max_braking_m_s2", max_braking_m_s2, "ramp of the command while slowing down or turning [m/s^2]", positive<double>());
     v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
     v.value("yaw_gain", yaw_gain, "yaw rate per radian of heading error [1/s]", positive<double>());
     v.value("goal_tolerance_m", goal_tolerance_m, "distance at which the goal is reached [m]", positive<double>());
