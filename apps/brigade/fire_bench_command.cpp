@@ -12,7 +12,6 @@
 #include <atomic>
 #include <cstdlib>
 #include <cmath>
-#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -24,14 +23,13 @@
 #include "brigade/core/clock.hpp"
 #include "brigade/control/pi_servo.hpp"
 #include "brigade/core/error.hpp"
-#include "brigade/msgs/mission.hpp"
-#include "brigade/msgs/sensors.hpp"
 #include "brigade/robot/bus_extinguisher.hpp"
 #include "brigade/robot/bus_platform.hpp"
 #include "brigade/robot/fire_perception_node.hpp"
 #include "brigade/robot/onboard_config.hpp"
 #include "brigade/sim/prior_map_export.hpp"
 #include "brigade/sim/simulation.hpp"
+#include "brigade/station/station.hpp"
 #include "brigade/tasks/extinguish_behaviours.hpp"
 #include "brigade/tasks/fire_tasks.hpp"
 #include "commands.hpp"
@@ -223,15 +221,12 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
   out.fire = spec.fire;
   // The station's part: the anemometer's readings over the last 60 s, relayed as the team state's
   // mean wind (what the facade's jet model and the blanket's release read).
-  std::deque<msgs::Wind> wind_readings;
+  station::WindMean wind(station::StationParams{}.wind_window_s);
   auto wind_sub = bench.subscribe<msgs::Wind>("station/wind", [&](const msgs::Wind& w) {
-    wind_readings.push_back(w);
-    while (toSeconds(w.header.stamp - wind_readings.front().header.stamp) > 60.0) wind_readings.pop_front();
+    wind.add(w);
     msgs::TeamState team;
     team.header = {w.header.stamp, "map"};
-    for (const auto& r : wind_readings) team.wind += r.velocity;
-    team.wind /= static_cast<double>(wind_readings.size());
-    team.wind_samples = static_cast<int>(wind_readings.size());
+    wind.fill(team);
     bench.publish("team/state", team);
   });
 
@@ -250,6 +245,11 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
     c.linear = v;
     c.yaw_rate = yaw_rate;
     platform.sendVelocity(c);
+  };
+  auto followReference = [&](const Eigen::Vector3d& feed, const tasks::PlatformState& state, double yaw_rate) {
+    if (!reference) reference = state.pose.translation();
+    *reference += feed * kTick;
+    velocity(feed + hold(*reference - state.pose.translation(), kTick), yaw_rate);
   };
   auto tick = [&] {
     const Time now = network.now();
@@ -274,9 +274,8 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
         if (!reference) reference = state.pose.translation();
         const Eigen::Vector3d to_go = w.position - *reference;
         const Eigen::Vector3d feed = to_go.norm() > 1e-9 ? Eigen::Vector3d(to_go.normalized() * std::min(kApproachSpeed, to_go.norm() / kTick)) : Eigen::Vector3d::Zero();
-        *reference += feed * kTick;
         const double eyaw = wrapAngle(w.yaw - yawOf(state.pose));
-        velocity(feed + hold(*reference - state.pose.translation(), kTick), std::clamp(1.0 * eyaw, -0.5, 0.5));
+        followReference(feed, state, std::clamp(1.0 * eyaw, -0.5, 0.5));
         if ((w.position - state.pose.translation()).norm() < 0.2 && to_go.norm() < 1e-6 && std::abs(eyaw) < 0.05) ++waypoint;
         return;
       }
@@ -293,10 +292,7 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
         }
         if (uav) {  // the confirmation motion: sideways, +-0.45 m
           const double t = toSeconds(now - stage_start);
-          const Eigen::Vector3d feed = spec.sweep_axis * (std::fmod(t + 1.5, 6.0) < 3.0 ? 0.3 : -0.3);
-          if (!reference) reference = state.pose.translation();
-          *reference += feed * kTick;
-          velocity(feed + hold(*reference - state.pose.translation(), kTick), 0);
+          followReference(spec.sweep_axis * (std::fmod(t + 1.5, 6.0) < 3.0 ? 0.3 : -0.3), state, 0);
         }
         const auto step = detect.step(now, fb, r);
         if (step == tasks::TaskStep::Running) return;

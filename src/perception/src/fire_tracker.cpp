@@ -136,7 +136,6 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
       tr.misses = 0;
       tr.peak_celsius = std::max(tr.peak_celsius, m.peak_celsius);
       tr.last_camera_position = m.camera_position;
-      tr.baseline_m = std::max(tr.baseline_m, (m.camera_position - tr.first_camera_position).norm());
       tr.last_seen = stamp;
     } else {
       ++tr.misses;
@@ -160,7 +159,6 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     tr.id = next_id_++;
     tr.information = m.covariance.inverse();
     tr.information_vector = tr.information * m.position;
-    tr.first_camera_position = m.camera_position;
     tr.min_std_m = params_.min_position_std_m;
     tr.best_shared_sigma_m = m.shared_sigma_m;
     remember(tr, m, tr.information, stamp, params_.consistency_window_s);
@@ -168,7 +166,7 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     tr.recent = 1;
     tr.peak_celsius = m.peak_celsius;
     tr.last_camera_position = m.camera_position;
-    tr.first_seen = tr.last_seen = stamp;
+    tr.last_seen = stamp;
     tr.confirmed = params_.confirm_frames <= 1 && params_.min_baseline_m <= 0 && params_.min_track_seconds <= 0;
     tracks_.push_back(tr);
   }

@@ -211,8 +211,8 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
     range_sigma = params.no_range_sigma_m;
   }
   m.range_m = range;
-  if (m.source != RangeSource::None) m.shared_sigma_m = params.shared_angle_sigma_rad * range * (1 + std::min(tan_incidence, 10.0));
   if (m.source != RangeSource::None) {
+    m.shared_sigma_m = params.shared_angle_sigma_rad * range * (1 + std::min(tan_incidence, 10.0));
     m.area_m2 = blob.area * (range / camera.intrinsics.fx) * (range / camera.intrinsics.fy);
   }
   m.position = origin + range * dir;

@@ -34,7 +34,7 @@ std::string point(const Eigen::Vector3d& p) { return fmt::format("{:.3f};{:.3f};
 }  // namespace
 
 Station::Station(comm::Bus& bus, std::vector<StationRobot> robots, StationParams params)
-    : bus_(&bus), params_(params), alive_(std::make_shared<bool>(true)) {
+    : bus_(&bus), params_(params), wind_(params_.wind_window_s), alive_(std::make_shared<bool>(true)) {
   for (auto& r : robots) {
     Tracked t;
     t.spec = std::move(r);
@@ -52,10 +52,7 @@ Station::Station(comm::Bus& bus, std::vector<StationRobot> robots, StationParams
     }));
     robots_.push_back(std::move(t));
   }
-  subscriptions_.push_back(bus.subscribe<msgs::Wind>("station/wind", [this](const msgs::Wind& w) {
-    wind_.push_back(w);
-    while (!wind_.empty() && (w.header.stamp - wind_.front().header.stamp).count() * 1e-9 > params_.wind_window_s) wind_.pop_front();
-  }));
+  subscriptions_.push_back(bus.subscribe<msgs::Wind>("station/wind", [this](const msgs::Wind& w) { wind_.add(w); }));
 }
 
 Station::~Station() { *alive_ = false; }
@@ -366,9 +363,7 @@ void Station::relay() {
   for (const auto& [name, s] : states_)
     if (fresh(name)) team.robots.push_back(s);
   for (const auto& [key, f] : fires_) team.fires.push_back(f);
-  for (const auto& w : wind_) team.wind += w.velocity;
-  team.wind_samples = static_cast<int>(wind_.size());
-  if (!wind_.empty()) team.wind /= static_cast<double>(wind_.size());
+  wind_.fill(team);
   bus_->publish("team/state", std::move(team));
 }
 

@@ -88,8 +88,6 @@ struct FireTrack {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  ///< Y = P^-1
   Eigen::Vector3d information_vector = Eigen::Vector3d::Zero();  ///< y = Y x
   std::uint32_t observations = 0;
-  Eigen::Vector3d first_camera_position = Eigen::Vector3d::Zero();
-  double baseline_m = 0;         ///< farthest camera position from the first one
   struct Measured {
     Time stamp;
     Eigen::Vector3d position;
@@ -102,7 +100,7 @@ struct FireTrack {
   bool confirmed = false;
   double peak_celsius = 0;
   Eigen::Vector3d last_camera_position = Eigen::Vector3d::Zero();
-  Time first_seen, last_seen;
+  Time last_seen;
   double min_std_m = 0;          ///< covariance floor (FireTrackerParams::min_position_std_m)
   double best_shared_sigma_m = std::numeric_limits<double>::infinity();  ///< smallest shared_sigma_m measured
 

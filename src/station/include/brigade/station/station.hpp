@@ -34,6 +34,7 @@
 #include "brigade/core/params.hpp"
 #include "brigade/msgs/mission.hpp"
 #include "brigade/msgs/sensors.hpp"
+#include "brigade/station/wind_mean.hpp"
 
 namespace brigade::station {
 
@@ -155,7 +156,7 @@ class Station {
   std::vector<Tracked> robots_;  ///< in launch order
   std::map<std::string, msgs::RobotState> states_;
   std::map<std::pair<std::string, std::uint32_t>, msgs::FireDetection> fires_;
-  std::deque<msgs::Wind> wind_;  ///< the anemometer's readings within wind_window_s
+  WindMean wind_;  ///< the anemometer's readings within wind_window_s
   std::vector<Incident> incidents_;
   std::uint32_t next_offer_id_ = 0;
   std::size_t next_launch_ = 0;
