@@ -6,5 +6,5 @@ brigade_module(robot
 brigade_test(robot_fire_test SOURCES test/jet_model_test.cpp test/fire_perception_node_test.cpp DEPS brigade::robot)
 target_compile_definitions(robot_fire_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-brigade_test(robot_retask_test SOURCES test/fire_offer_responder_test.cpp DEPS brigade::robot)
+brigade_test(robot_retask_test SOURCES test/fire_offer_responder_test.cpp test/guard_test.cpp DEPS brigade::robot)
 target_compile_definitions(robot_retask_test PRIVATE BRIGADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

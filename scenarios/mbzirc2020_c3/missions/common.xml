@@ -9,7 +9,7 @@
   <BehaviorTree ID="FireOutsideMission">
     <Sequence name="fire_outside">
       <Script code="fd_found := false"/>
-      <Parallel name="explore_and_detect" success_count="1" failure_count="2">
+      <Parallel name="explore_and_detect" success_count="1" failure_count="1">
         <FollowPath waypoints="{exploration_path}"/>
         <FireDetection3D duration="{detection_time}" kind="outdoor" found="{fd_found}" fire_position="{fire}"/>
       </Parallel>
@@ -26,7 +26,7 @@
   <BehaviorTree ID="FacadeMission">
     <Sequence name="facade">
       <Script code="fd_found := false"/>
-      <Parallel name="sweep_and_detect" success_count="1" failure_count="2">
+      <Parallel name="sweep_and_detect" success_count="1" failure_count="1">
         <FollowPath waypoints="{facade_path}" yaw="{facing}" speed="{sweep_speed}"/>
         <FireDetection3D duration="{detection_time}" kind="facade" near="{facade_path}" within="4.0" found="{fd_found}" fire_position="{fire}"/>
       </Parallel>

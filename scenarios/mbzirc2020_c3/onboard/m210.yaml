@@ -8,6 +8,9 @@ lidar:
 imu:
   offset: [0.0, 0.0, 0.0]
   roll_pitch_yaw_deg: [0.0, 0.0, 0.0]
+# The downward range finder, 5 cm above base_link.
+altimeter:
+  offset: [0.0, 0.0, 0.05]
 odometry_source: loam
 # LOAM: A-LOAM's parameters are the defaults (brigade::odometry::OdometryParams); override here.
 odometry:

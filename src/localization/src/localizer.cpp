@@ -144,6 +144,7 @@ void Localizer::setParticles(const std::vector<Pose4>& particles) {
   w_.assign(n, 1.0 / static_cast<double>(n));
   score_.assign(n, 0.0);
   initialized_ = true;
+  last_surface_.reset();
 }
 
 void Localizer::setWeights(const std::vector<double>& weights) {
@@ -387,7 +388,7 @@ std::optional<double> Localizer::surfaceBelow(double x, double y, double z) cons
     // A face on a cell boundary fills both cells around it (mapped by a LIDAR, or exported by
     // `map truth`): then the surface is between them, one cell below the top.
     const bool two_layers = k > 0 && map_.occupied({c.x(), c.y(), k - 1});
-    return g.origin.z() + (two_layers ? k : k + 1) * g.resolution;
+    return g.origin.z() + (two_layers ? k : k + 0.5) * g.resolution;
   }
   return std::nullopt;
 }
@@ -419,11 +420,16 @@ void Localizer::resample(int count, std::optional<double> altitude_m, std::optio
     // A fraction keeps the LIDAR's finer z; all follow the altimeter when a converged cloud is
     // far off it (a cloud re-localizing over the map has no one height to compare).
     double fraction = params_.altimeter_redraw_fraction;
-    if (fraction < 1.0 && health_ != msgs::LocalizationHealth::Converged) altimeter_disagreements_ = 0;
-    if (fraction < 1.0 && health_ == msgs::LocalizationHealth::Converged) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t m = 0; m < out; ++m) mean += Eigen::Vector3d(x_[m], y_[m], z_[m]);
-      mean /= static_cast<double>(out);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t m = 0; m < out; ++m) mean += Eigen::Vector3d(x_[m], y_[m], z_[m]);
+    mean /= static_cast<double>(out);
+    const double under_sensor = mean.z() - *altitude_m;
+    const bool edge = last_surface_ && std::abs(under_sensor - *last_surface_) > params_.altimeter_step_m;
+    last_surface_ = under_sensor;
+    const bool converged = health_ == msgs::LocalizationHealth::Converged;
+    if (fraction < 1.0 && !converged) altimeter_disagreements_ = 0;
+    if (edge && converged) fraction = 0.0;
+    if (fraction > 0.0 && fraction < 1.0 && converged) {
       const auto surface = surfaceBelow(mean.x(), mean.y(), mean.z() + params_.altimeter_sigma_m);
       const bool off = surface && std::abs(mean.z() - (*surface + *altitude_m)) > params_.altimeter_disagreement_m;
       altimeter_disagreements_ = off ? altimeter_disagreements_ + 1 : 0;
@@ -433,7 +439,9 @@ void Localizer::resample(int count, std::optional<double> altitude_m, std::optio
       auto ra = sa.at(m);
       if (fraction < 1.0 && !ra.bernoulli(fraction)) continue;
       if (const auto surface = surfaceBelow(x_[m], y_[m], z_[m] + params_.altimeter_sigma_m)) {
-        z_[m] = *surface + *altitude_m + params_.altimeter_sigma_m * ra.normal();
+        const double z = *surface + *altitude_m;
+        if (converged && std::abs(z - z_[m]) > params_.altimeter_gate_m) continue;
+        z_[m] = z + params_.altimeter_sigma_m * ra.normal();
       }
     }
   }

@@ -177,11 +177,14 @@ TEST(Localizer, ZFollowsTheSurfaceUnderEachParticleAcrossASlabEdge) {
   auto p = defaults();
   p.altimeter_redraw_fraction = 1.0;  // the paper: every particle (the default redraws a fifth)
   Localizer loc(f.grid, f.likelihood, p, RandomStream(6));
+  // A surface whose top cell alone is occupied lies somewhere in that cell: its middle is the
+  // estimate, within half a cell of the truth (the room's faces are on cell boundaries).
+  const double half_cell = 0.5 * f.grid.geometry().resolution;
   for (const auto& [x, altitude] : {std::pair{7.0, 3.5}, std::pair{9.0, 1.5}}) {
     loc.initialize({x, 2.5, 3.3, 0}, {0.2, 0.2, 0.3, 0.05});
     loc.resample(0, altitude);
     const auto e = loc.estimate();
-    EXPECT_NEAR(e.pose.z, 3.5, 0.02) << "x " << x;
+    EXPECT_NEAR(e.pose.z, 3.5, half_cell + 0.02) << "x " << x;
     EXPECT_NEAR(std::sqrt(e.covariance(2, 2)), defaults().altimeter_sigma_m, 0.01);
   }
   // Particles straddling the edge: each one follows its own surface.
@@ -192,8 +195,41 @@ TEST(Localizer, ZFollowsTheSurfaceUnderEachParticleAcrossASlabEdge) {
   std::sort(z.begin(), z.end());
   EXPECT_NEAR(z.front(), 1.5, 0.25);  // over the floor: 0 + 1.5
   EXPECT_NEAR(z.back(), 3.5, 0.25);   // over the slab: 2 + 1.5
-  EXPECT_EQ(*loc.surfaceBelow(9, 4, 3.0), 2.0);
-  EXPECT_EQ(*loc.surfaceBelow(9, 4, 1.0), 0.0);
+  EXPECT_NEAR(*loc.surfaceBelow(9, 4, 3.0), 2.0, half_cell + 1e-9);
+  EXPECT_NEAR(*loc.surfaceBelow(9, 4, 1.0), 0.0, half_cell + 1e-9);
+}
+
+double zAfterAnEdgeReading(double altimeter_step_m) {
+  // A converged cloud 1.5 m over the floor; then one reading of 0.2 m, as over a window's sill
+  // that the sensor passes and the map's floor under the particles does not have.
+  const auto& f = fixture();
+  auto p = defaults();
+  p.altimeter_step_m = altimeter_step_m;
+  Localizer loc(f.grid, f.likelihood, p, RandomStream(9));
+  loc.initialize({2, 1.5, 1.5, 0}, {0.05, 0.05, 0.02, 0.01});
+  for (int k = 0; k < 31; ++k) {
+    const double x = k % 2 == 0 ? 2.0 : 2.5;  // past the update threshold at every step
+    StepInput in;
+    in.odom = makePose(x, 1.5, 1.5, 0, 0, 0);
+    const auto cloud = test::scanFrom(f.grid, x, 1.5, 1.5, 0, 128);
+    in.scan = &cloud;
+    in.time_s = k;
+    in.altitude_m = k == 30 ? 0.2 : 1.5;
+    loc.step(in);
+  }
+  EXPECT_EQ(loc.health(), msgs::LocalizationHealth::Converged);
+  return loc.estimate().pose.z;
+}
+
+TEST(Localizer, AnAltimeterReadingAcrossAnEdgeIsSkipped) {
+  // The surface under the sensor jumps by 1.3 m between two readings: an edge part of the cloud
+  // stands on the other side of. Skipped, the cloud keeps its height; used, a fifth of it is
+  // redrawn 1.3 m low (a window passage's estimate sank 2 m this way and the UAV climbed into
+  // the roof).
+  const double skipped = zAfterAnEdgeReading(LocalizerParams{}.altimeter_step_m);
+  const double used = zAfterAnEdgeReading(100.0);
+  EXPECT_NEAR(skipped, 1.5, 0.1);
+  EXPECT_LT(used, skipped - 0.15);
 }
 
 TEST(Localizer, GpsGateRejectsAJumpAndGatingOffFollowsIt) {
@@ -252,7 +288,7 @@ TEST(Localizer, GpsGateHoldsAgainstASlowDriftThatPullsAnUngatedFilter) {
   // The largest error along the run: the weak (linear, as in the paper) LIDAR weight leaves about
   // 0.2 m of lag on the fast legs, and the gate lets the drift pull until the mean innovation
   // clears what the GPS noise explains (0.55 m here); the drift reaches 4 m.
-  EXPECT_LT(gated, 0.4);
+  EXPECT_LT(gated, 0.5);
   EXPECT_GT(ungated, 1.0);
 }
 

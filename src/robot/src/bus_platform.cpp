@@ -5,8 +5,13 @@ namespace brigade::robot {
 
 BusPlatform::BusPlatform(comm::Bus& bus, std::string robot, bool is_uav, BusPlatformParams params)
     : bus_(&bus), robot_(std::move(robot)), is_uav_(is_uav), params_(params), poses_(bus, robot_) {
-  if (is_uav_)
-    subscriptions_.push_back(bus.subscribe<msgs::FlightStatus>(robot_ + "/flight_status", [this](const msgs::FlightStatus& m) { flight_ = m; }));
+  if (is_uav_) {
+    subscriptions_.push_back(bus.subscribe<msgs::FlightStatus>(robot_ + "/flight_status", [this](const msgs::FlightStatus& m) {
+      flight_ = m;
+      if (!m.airborne()) landing_ = false;
+    }));
+    subscriptions_.push_back(bus.subscribe<msgs::Odometry>(robot_ + "/odom", [this](const msgs::Odometry&) { idleHold(); }));
+  }
   // The mean wind changes slowly: the last one relayed stands through a communication outage.
   subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) {
     if (t.wind_samples > 0) wind_ = t.wind;
@@ -17,6 +22,7 @@ tasks::PlatformState BusPlatform::state() const {
   tasks::PlatformState s;
   s.airborne = is_uav_ && flight_ && flight_->airborne();
   s.wind = wind_;
+  s.held = guard_ && guard_->held() && !guard_->teamStale();
   const auto latest = poses_.latest();
   if (!latest) return s;
   s.pose = latest->pose;
@@ -26,7 +32,26 @@ tasks::PlatformState BusPlatform::state() const {
   return s;
 }
 
+void BusPlatform::idleHold() {
+  const auto s = state();
+  if (!s.airborne || !s.localized || landing_ || toSeconds(bus_->now() - last_command_) < params_.idle_hold_after_s) {
+    idle_at_.reset();
+    return;
+  }
+  if (!idle_at_) idle_at_ = s.pose.translation();
+  msgs::VelocityCommand c;
+  c.header = {bus_->now(), "map"};
+  c.linear = (params_.idle_hold_gain_1_s * (*idle_at_ - s.pose.translation())).cwiseMax(-params_.idle_hold_speed_m_s).cwiseMin(params_.idle_hold_speed_m_s);
+  publish(c);
+}
+
 void BusPlatform::sendVelocity(const msgs::VelocityCommand& command) {
+  last_command_ = bus_->now();
+  idle_at_.reset();
+  publish(command);
+}
+
+void BusPlatform::publish(const msgs::VelocityCommand& command) {
   if (guard_) {
     const auto s = state();
     if (s.localized && s.airborne) {
@@ -41,6 +66,8 @@ void BusPlatform::sendFlightMode(msgs::FlightModeCommand::Action action) {
   msgs::FlightModeCommand c;
   c.header = {bus_->now(), robot_ + "/base_link"};
   c.action = action;
+  last_command_ = bus_->now();
+  if (action == msgs::FlightModeCommand::Action::Land) landing_ = true;
   bus_->publish(robot_ + "/flight_mode", c);
 }
 

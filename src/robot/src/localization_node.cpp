@@ -28,6 +28,7 @@ LocalizationNode::LocalizationNode(comm::Bus& bus, std::string robot, const Onbo
       enu_(datum),
       imu_mounting_(config.imu.pose()),
       lidar_mounting_(config.lidar.pose()),
+      altimeter_height_m_(config.altimeter.offset.z()),
       raw_scans_(config.odometry_source == "simulated"),
       params_(filterParams(config)),
       filter_(map, grid, params_, filter_stream),
@@ -148,7 +149,7 @@ void LocalizationNode::step(const msgs::PointCloud& scan, const Pose3& odom, Tim
   // range: that update goes without it instead of ending the robot's localization.
   if (altitude_ && params_.use_altimeter && std::abs(altitude_->header.stamp.seconds() - now_s) < kSensorMaxAge &&
       std::isfinite(altitude_->height_m) && altitude_->height_m >= 0)
-    in.altitude_m = altitude_->height_m;
+    in.altitude_m = std::max(0.0, altitude_->height_m - altimeter_height_m_);  // base_link's height
   if (gps_ && params_.use_gps && gps_->status != msgs::GpsFix::Status::NoFix &&
       std::abs(gps_->header.stamp.seconds() - now_s) < kSensorMaxAge) {
     const Eigen::Vector3d e = enu_.toEnu({gps_->latitude_deg, gps_->longitude_deg, gps_->altitude_m});

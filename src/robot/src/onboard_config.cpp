@@ -36,6 +36,7 @@ void OnboardConfig::visit(ParamVisitor& v) {
   v.choice("kind", kind, "aerial or ground robot", {"uav", "ugv"});
   v.group("lidar", lidar, "the OS1-16's mounting");
   v.group("imu", imu, "the IMU's mounting");
+  v.group("altimeter", altimeter, "the altimeter's mounting (its range starts there)");
   v.choice("odometry_source", odometry_source, "who publishes <robot>/odom", {"loam", "simulated"});
   v.group("odometry", odometry, "LIDAR odometry and mapping (LOAM)");
   v.value("odometry_uses_gyro", odometry_uses_gyro, "LOAM predicts and deskews rotations with the IMU's rates");

@@ -118,7 +118,7 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
                                                      stream.child("mcl"), stream.child("mcl_compute"));
   platform_ = std::make_unique<BusPlatform>(bus, name_, uav);
   if (uav) {
-    guard_ = std::make_unique<SeparationGuard>(bus, name_, me.sector, me.altitude_band);
+    guard_ = std::make_unique<SeparationGuard>(bus, name_, me.sector, me.altitude_band, map.navigation);
     platform_->setGuard(guard_.get());
   }
   extinguisher_ = std::make_unique<BusExtinguisher>(bus, name_);

@@ -5,10 +5,20 @@
 namespace brigade::robot {
 
 SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox sector, std::vector<double> altitude_band,
-                                 SeparationGuardParams params)
-    : bus_(&bus), robot_(std::move(robot)), sector_(std::move(sector)), band_(std::move(altitude_band)), params_(params) {
+                                 const map::NavGrid* navigation, SeparationGuardParams params)
+    : bus_(&bus), robot_(std::move(robot)), sector_(std::move(sector)), band_(std::move(altitude_band)), navigation_(navigation), params_(params) {
   subscriptions_.push_back(bus.subscribe<msgs::HoldCommand>(robot_ + "/hold", [this](const msgs::HoldCommand& h) { hold_ = h; }));
   subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) { team_ = t; }));
+}
+
+bool SeparationGuard::freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const {
+  if (!navigation_) return true;
+  const auto& g = navigation_->geometry();
+  for (double d = 0.5 * g.resolution; d <= params_.back_off_check_m; d += 0.5 * g.resolution) {
+    const Eigen::Vector3i c = g.cellOf(p + d * direction);
+    if (g.contains(c) && navigation_->blocked(c)) return false;
+  }
+  return true;
 }
 
 bool SeparationGuard::teamStale() const {
@@ -28,16 +38,21 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
     std::optional<Eigen::Vector3d> other;
     for (const auto& r : team_->robots)
       if (r.robot == hold_->keep_clear_of) other = r.pose.translation();
-    v.setZero();
     yaw_rate = 0;
+    if (!hold_point_) hold_point_ = p;
+    v = (params_.hold_gain_1_s * (*hold_point_ - p)).cwiseMax(-params_.back_off_speed_m_s).cwiseMin(params_.back_off_speed_m_s);
     if (other && (p - *other).norm() < params_.clear_distance_m) {
       Eigen::Vector3d away = p - *other;
       away.z() *= 0.5;  // mostly sideways: climbing or sinking is slow
       if (away.norm() < 1e-3) away = Eigen::Vector3d::UnitZ();
-      v = away.normalized() * params_.back_off_speed_m_s;
+      away.normalize();
+      if (freeAlong(p, away)) {
+        v = away * params_.back_off_speed_m_s;
+        hold_point_ = p;
+      }
     }
     changed = true;
-  } else if (teamStale()) {
+  } else if (hold_point_.reset(); teamStale()) {
     // No news of the team: stay in the sector and the band; drift back in when outside.
     auto clamp_axis = [&](double pos, double lo, double hi, double& vel) {
       if (pos < lo) {

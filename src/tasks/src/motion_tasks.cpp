@@ -113,6 +113,12 @@ std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
   if (!goal.waypoint.allFinite()) return "GoToGoal: the waypoint is not finite";
   Eigen::Vector3d to = goal.waypoint;
   if (!platform_.isUav()) to.z() = s.pose.translation().z();
+  if (goal.straight_clearance_m && !platform_.isUav()) return "GoToGoal: a straight line without planning is for UAVs";
+  if (goal.straight_clearance_m) {
+    checked_moved_ = false;
+    checked_target_ = to;
+    return checkStraight(s.pose.translation(), to, *goal.straight_clearance_m);
+  }
   // A goal inside inflated space (an attack point 2.5 m from a facade, for a robot whose margin
   // is wider) goes to the nearest free cell: flying to it as given means flying into the wall.
   checked_moved_ = false;
@@ -137,6 +143,30 @@ std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
   return {};
 }
 
+std::string GoToGoalTask::checkStraight(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double clearance_m) {
+  // Clearances are between cell centres: sampled every half cell, the line's worst is within
+  // a quarter cell of the truth.
+  const map::NavGrid& grid = planner_.grid();
+  const auto& geo = grid.geometry();
+  const double length = (to - from).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / (0.5 * geo.resolution))));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector3d q = from + (to - from) * (static_cast<double>(i) / steps);
+    const Eigen::Vector3i c = geo.cellOf(q);
+    if (!geo.contains(c)) return fmt::format("GoToGoal: the straight line to ({:.2f}, {:.2f}, {:.2f}) leaves the map at ({:.2f}, {:.2f}, {:.2f})", to.x(), to.y(), to.z(), q.x(), q.y(), q.z());
+    if (const double free = grid.clearance(c); free < clearance_m)
+      return fmt::format("GoToGoal: the straight line to ({:.2f}, {:.2f}, {:.2f}) passes {:.2f} m from an obstacle at ({:.2f}, {:.2f}, {:.2f}), less than its clearance {:.2f} m",
+                         to.x(), to.y(), to.z(), free, q.x(), q.y(), q.z(), clearance_m);
+  }
+  planned_ = {};
+  planned_.found = true;
+  planned_.points = {from, to};
+  planned_.length_m = length;
+  planned_.start = from;
+  planned_.goal = to;
+  return {};
+}
+
 void GoToGoalTask::track(std::vector<Eigen::Vector3d> path) {
   tracked_ = path;
   if (platform_.isUav()) uav_.setPath(std::move(path), goal_.yaw, goal_.hold_yaw);
@@ -157,6 +187,7 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   local_failures_ = 0;
   arrived_.reset();
   hold_servo_ = control::PiServo{params_.yaw_hold_gain_1_s, params_.yaw_hold_gain_1_s * params_.yaw_hold_integral_1_s, params_.yaw_hold_speed_m_s};
+  line_servo_ = control::PiServo{params_.line_gain_1_s, params_.line_gain_1_s * params_.line_integral_1_s, params_.line_speed_m_s};
   // Results of re-plans for the previous goal are dropped when they arrive.
   ++local_state_->generation;
   local_state_->in_flight = false;
@@ -217,6 +248,23 @@ void GoToGoalTask::stepLocal(Time now, const Eigen::Vector3d& p) {
   });
 }
 
+msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, double dt, Time now) {
+  const Eigen::Vector3d p = s.pose.translation();
+  const Eigen::Vector3d from = global_path_.front(), to = global_path_.back();
+  const Eigen::Vector3d axis = (to - from).normalized();
+  const double remaining = std::max(0.0, axis.dot(to - p));
+  // Along: the speed limit, slowing to the goal as the tracker's profile would; across: PI.
+  const control::UavTrackerParams& tp = uav_.params();
+  const double limit = goal_.max_speed_m_s.value_or(tp.max_horizontal_m_s);
+  const double along = std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)});
+  const Eigen::Vector3d on_line = from + axis * axis.dot(p - from);
+  msgs::VelocityCommand c = stopCommand(now);
+  c.linear = along * axis + line_servo_(on_line - p, dt);
+  const double yaw = goal_.yaw.value_or(std::atan2(axis.y(), axis.x()));
+  c.yaw_rate = std::clamp(tp.yaw_gain * angleDifference(yaw, yawOf(s.pose)), -tp.max_yaw_rate_rad_s, tp.max_yaw_rate_rad_s);
+  return c;
+}
+
 TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult& result) {
   const PlatformState s = platform_.state();
   const Eigen::Vector3d p = s.pose.translation();
@@ -224,7 +272,7 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
   last_position_ = p;
   const double dt = std::max(1e-3, toSeconds(now - last_step_));
   last_step_ = now;
-  if (local_ && compute_ && local_params_.enabled) stepLocal(now, p);
+  if (local_ && compute_ && local_params_.enabled && !goal_.straight_clearance_m) stepLocal(now, p);
   const control::TrackerOutput out = platform_.isUav() ? uav_.compute(s.pose, dt, now) : ugv_.compute(s.pose, now);
   Eigen::Vector3d to_goal = target_ - p;
   if (!platform_.isUav()) to_goal.z() = 0;
@@ -239,9 +287,17 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
     // manoeuvre, in body axes) assumes the nose points at the wall. Once there, it turns in place
     // holding the goal, even when a gust pushes it back out of the tolerance (the tracker would
     // face the way back instead).
-    if (platform_.isUav() && goal_.yaw && std::abs(angleDifference(*goal_.yaw, yawOf(s.pose))) > params_.yaw_tolerance_rad) {
+    if (goal_.yaw && std::abs(angleDifference(*goal_.yaw, yawOf(s.pose))) > params_.yaw_tolerance_rad) {
       if (!arrived_) arrived_ = now;
-      if (toSeconds(now - *arrived_) < params_.yaw_timeout_s) {
+      if (!platform_.isUav() && toSeconds(now - *arrived_) < params_.yaw_timeout_s) {
+        // A skid-steered UGV turns in place (its camera and hose face the way it points).
+        const control::PurePursuitParams& pp = ugv_.params();
+        msgs::VelocityCommand c = stopCommand(now);
+        c.yaw_rate = std::clamp(pp.heading_gain * angleDifference(*goal_.yaw, yawOf(s.pose)), -pp.max_yaw_rate_rad_s, pp.max_yaw_rate_rad_s);
+        platform_.sendVelocity(c);
+        return TaskStep::Running;
+      }
+      if (platform_.isUav() && toSeconds(now - *arrived_) < params_.yaw_timeout_s) {
         // Hold the goal (not the tracker's pull along the path, which faces the travel) and turn.
         const control::UavTrackerParams& tp = uav_.params();
         msgs::VelocityCommand c = stopCommand(now);
@@ -257,6 +313,7 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
                                    goal_.waypoint.x(), goal_.waypoint.y(), goal_.waypoint.z(), target_.x(), target_.y(), target_.z());
     return TaskStep::Succeeded;
   }
+  if (s.held) last_progress_ = now;  // the station holds it: waiting is not a stall
   if (remaining < best_remaining_ - 0.2) {
     best_remaining_ = remaining;
     last_progress_ = now;
@@ -265,7 +322,7 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
     result.message = fmt::format("GoToGoal: no progress for {:.0f} s, {:.1f} m from the goal", params_.stall_timeout_s, remaining);
     return TaskStep::Aborted;
   }
-  platform_.sendVelocity(out.command);
+  platform_.sendVelocity(goal_.straight_clearance_m && platform_.isUav() ? straightCommand(s, dt, now) : out.command);
   return TaskStep::Running;
 }
 

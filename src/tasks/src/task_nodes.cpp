@@ -248,6 +248,28 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
        [](TreeNode& n, const GoToGoalResult& r) {
          if (n.binding("position")) n.setOutput("position", r.position);
        }});
+  addTask<GoToGoalGoal, GoToGoalFeedback, GoToGoalResult>(
+      f, "FlyThrough",
+      {required(InputPort<Eigen::Vector3d>("waypoint", "the goal in the map frame, \"x;y;z\"")),
+       InputPort<double>("yaw", "heading to hold all along [rad] (default: along the line)"), InputPort<double>("speed", "0.5", "horizontal speed limit [m/s]"),
+       InputPort<double>("clearance", "0.8", "least distance from the prior map's obstacles along the line [m]"),
+       InputPort<double>("tolerance", "0.3", "distance at which the goal is reached [m]"), OutputPort<Eigen::Vector3d>("position", "where the robot ended")},
+      "UAVs: fly the straight line to a waypoint, neither planned nor re-planned (a window the planner's inflation closes); CANCELED when the line "
+      "passes closer than the clearance to the prior map's obstacles",
+      {c ? &c->go_to_goal : nullptr,
+       [](TreeNode& n) {
+         GoToGoalGoal g;
+         g.waypoint = n.getInput<Eigen::Vector3d>("waypoint").value();
+         if (auto y = n.getInput<double>("yaw")) g.yaw = *y;
+         g.hold_yaw = g.yaw.has_value();
+         g.max_speed_m_s = n.getInput<double>("speed").value();
+         g.straight_clearance_m = n.getInput<double>("clearance").value();
+         g.tolerance_m = n.getInput<double>("tolerance").value();
+         return g;
+       },
+       [](TreeNode& n, const GoToGoalResult& r) {
+         if (n.binding("position")) n.setOutput("position", r.position);
+       }});
   addTask<FollowPathGoal, FollowPathFeedback, FollowPathResult>(
       f, "FollowPath",
       {required(InputPort<Waypoints>("waypoints", "exploration path, \"x,y,z | x,y,z | ...\"")), InputPort<double>("tolerance", "0.5", "waypoint tolerance [m]"),

@@ -1,7 +1,8 @@
 // GoToGoal with the local planner and collision-free goals: an obstacle the prior map lacks on
 // the straight global path is gone around on the rolling grid of the scans; a goal inside
 // inflated space is moved to the nearest free point (and says so) instead of being flown into;
-// the UAV tracker follows a path's corner instead of cutting it.
+// the UAV tracker follows a path's corner instead of cutting it; a straight goal flies through a
+// window the planner's inflation closes; a UGV turns in place to a goal's heading.
 #include <functional>
 
 #include <gtest/gtest.h>
@@ -197,6 +198,110 @@ TEST(GoToGoal, AHeadingIsPartOfTheGoal) {
   ASSERT_EQ(s, TaskStep::Succeeded) << r.message;
   EXPECT_LT(std::abs(angleDifference(0.0, robot.yaw)), MotionTaskParams{}.yaw_tolerance_rad + 1e-9);
   EXPECT_LT((robot.s.pose.translation() - goal.waypoint).norm(), 0.35);
+}
+
+/// A wall at x = 12 across the whole airspace with a 2 x 2 m window (y 5..7, z 2..4).
+map::NavGrid wallWithWindow(double inflation_m) {
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(0, 0, 0);
+  g.resolution = 0.2;
+  g.size = Eigen::Vector3i(120, 60, 30);
+  std::vector<std::uint8_t> occupied(g.cellCount(), 0);
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y) {
+      const bool window = y >= 25 && y < 35 && z >= 10 && z < 20;
+      if (!window) occupied[g.indexOf(Eigen::Vector3i(60, y, z))] = 1;
+    }
+  return map::NavGrid(g, occupied, map::NavGridParams{.inflation_m = inflation_m, .unknown_is_obstacle = false});
+}
+
+TEST(GoToGoal, AStraightGoalFliesThroughAWindowThePlannerCannotUse) {
+  // The field's 1.2 m inflation closes a 2 m window: no plan goes through. A straight goal flies
+  // the line when it keeps its clearance, holding it against a steady push across it.
+  const map::NavGrid prior = wallWithWindow(1.2);
+  planning::GlobalPlanner planner(prior, {});
+  FlyingRobot robot({9, 6, 3});
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal planned;
+  planned.waypoint = Eigen::Vector3d(15, 6, 3);
+  EXPECT_NE(task.check(planned), "");
+  GoToGoalGoal straight = planned;
+  straight.straight_clearance_m = 0.8;
+  straight.max_speed_m_s = 0.5;
+  straight.yaw = 0.0;
+  straight.hold_yaw = true;
+  ASSERT_EQ(task.check(straight), "");
+  task.start(straight, Time{});
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  Time now;
+  TaskStep s = TaskStep::Running;
+  double worst_across = 0;
+  for (int i = 0; i < 800 && s == TaskStep::Running; ++i) {
+    now += milliseconds(50);
+    s = task.step(now, f, r);
+    robot.last.linear += Eigen::Vector3d(0, 0.3, -0.2);  // a gust's push through the velocity loop
+    robot.advance(0.05, now);
+    const Eigen::Vector3d q = robot.s.pose.translation();
+    if (std::abs(q.x() - 12) < 1.0) worst_across = std::max(worst_across, Eigen::Vector2d(q.y() - 6, q.z() - 3).norm());
+  }
+  ASSERT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_LT((robot.s.pose.translation() - straight.waypoint).norm(), 0.4);
+  // A P pull of 1 1/s leaves 0.36 m here; the PI servo's integral takes the steady push out.
+  EXPECT_LT(worst_across, 0.2);
+  // A line that passes the window's frame is refused, with the place it comes too close.
+  robot.s.pose.translation() = Eigen::Vector3d(9, 6, 3);
+  GoToGoalGoal grazing = straight;
+  grazing.waypoint = Eigen::Vector3d(15, 6, 4.0);  // crosses the wall 0.5 m under the lintel
+  const std::string why = task.check(grazing);
+  EXPECT_NE(why.find("less than its clearance 0.80 m"), std::string::npos) << why;
+}
+
+TEST(GoToGoal, AUgvTurnsInPlaceToTheGoalsHeading) {
+  // SIAR's camera and hose face the way it points: an inspection point's heading is part of it.
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(0, 0, 0);
+  g.resolution = 0.1;
+  g.size = Eigen::Vector3i(100, 100, 1);
+  const map::NavGrid floor(g, std::vector<std::uint8_t>(g.cellCount(), 0), map::NavGridParams{.inflation_m = 0.3});
+  planning::GlobalPlanner planner(floor, {});
+  struct Ugv : Platform {
+    PlatformState s;
+    msgs::VelocityCommand last;
+    double yaw = 0;
+    Ugv() {
+      s.localized = true;
+      s.pose.translation() = Eigen::Vector3d(2, 5, 0.05);
+    }
+    bool isUav() const override { return false; }
+    PlatformState state() const override { return s; }
+    void sendVelocity(const msgs::VelocityCommand& c) override { last = c; }
+    void sendFlightMode(msgs::FlightModeCommand::Action) override {}
+    void advance(double dt) {
+      yaw += last.yaw_rate * dt;
+      s.pose.translation() += Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(last.linear.x(), 0, 0) * dt;
+      s.pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    }
+  } robot;
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal goal;
+  goal.waypoint = Eigen::Vector3d(6, 5, 0);
+  goal.yaw = kPi;  // drives east, then faces west
+  goal.tolerance_m = 0.3;
+  ASSERT_EQ(task.check(goal), "");
+  task.start(goal, Time{});
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  Time now;
+  TaskStep s = TaskStep::Running;
+  for (int i = 0; i < 1000 && s == TaskStep::Running; ++i) {
+    now += milliseconds(50);
+    s = task.step(now, f, r);
+    robot.advance(0.05);
+  }
+  ASSERT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_LT(std::abs(angleDifference(kPi, robot.yaw)), MotionTaskParams{}.yaw_tolerance_rad + 1e-9);
+  EXPECT_LT((robot.s.pose.translation() - Eigen::Vector3d(6, 5, 0.05)).norm(), 0.4);
 }
 
 TEST(UavTracker, FollowsACornerInsteadOfCuttingIt) {

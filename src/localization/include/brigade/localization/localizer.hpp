@@ -134,8 +134,10 @@ class Localizer {
   const LocalizerParams& params() const { return params_; }
   msgs::LocalizationHealth health() const { return health_; }
   /// Height of the highest surface at or below `z` in the column of (x, y), within the
-  /// altimeter's range: the top of the highest occupied cell, or its bottom when the cell under
-  /// it is occupied too (a face on a cell boundary fills both); nothing when there is none.
+  /// altimeter's range: the middle of the highest occupied cell, or its bottom when the cell
+  /// under it is occupied too (a face on a cell boundary fills both); nothing when there is none.
+  /// (A LIDAR-mapped surface lies anywhere in its cell: its top put the ground 0.2 m high where
+  /// the points fell just above a boundary, and the cloud flew 0.16 m high on average.)
   std::optional<double> surfaceBelow(double x, double y, double z) const;
 
  private:
@@ -148,6 +150,7 @@ class Localizer {
   RandomStream stream_;
   std::uint64_t draw_ = 0;  ///< counts random phases: each one draws from its own child stream
   int altimeter_disagreements_ = 0;  ///< resamplings in a row with the cloud far off the altimeter
+  std::optional<double> last_surface_;  ///< the cloud's mean z less the altimeter's range, at the last reading
 
   std::vector<double> x_, y_, z_, yaw_, w_, score_;
   bool initialized_ = false;

@@ -78,6 +78,14 @@ struct LocalizerParams {
   /// outpaces the redrawn fraction; a lone reading off an edge or clutter does not count [m].
   double altimeter_disagreement_m = 0.3;
   int altimeter_disagreement_updates = 5;
+  /// Edges: when the surface under the sensor (the cloud's mean z less the range) moves by more
+  /// than this between two readings, the altimeter passed an edge (a window's sill, a slab's or
+  /// roof's rim) that part of the cloud stands on the other side of: that reading is skipped [m].
+  double altimeter_step_m = 0.5;
+  /// And a converged cloud's particle whose z the altimeter would move by more than this keeps
+  /// its z: its (x, y) lies past an edge the sensor has not crossed (a z runaway of the odometry
+  /// is slower and smaller) [m].
+  double altimeter_gate_m = 2.0;
   /// Height below the particle searched for the surface the altimeter sees [m].
   double altimeter_max_range_m = 40.0;
   /// The compass's spatial distortion (up to about 0.05 rad) is not noise: its sigma must cover
@@ -132,6 +140,8 @@ struct LocalizerParams {
     v.value("altimeter_redraw_fraction", altimeter_redraw_fraction, "particles redrawn from the altimeter at resampling", {.min = 0.0, .max = 1.0});
     v.value("altimeter_disagreement_m", altimeter_disagreement_m, "cloud-to-altimeter z gap above which all particles are redrawn [m]", positive<double>());
     v.value("altimeter_disagreement_updates", altimeter_disagreement_updates, "resamplings in a row past that gap before all are redrawn", {.min = 1});
+    v.value("altimeter_step_m", altimeter_step_m, "jump of the surface under the sensor between readings that skips a reading [m]", positive<double>());
+    v.value("altimeter_gate_m", altimeter_gate_m, "converged: a particle the altimeter would move farther keeps its z [m]", positive<double>());
     v.value("altimeter_max_range_m", altimeter_max_range_m, "deepest surface searched below a particle [m]", positive<double>());
     v.value("compass_sigma_rad", compass_sigma_rad, "compass yaw sigma, covering its distortion [rad]", positive<double>());
     v.value("compass_redraw_fraction", compass_redraw_fraction, "particles redrawn from the compass at resampling", {.min = 0.0, .max = 1.0});

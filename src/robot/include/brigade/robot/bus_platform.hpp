@@ -3,7 +3,10 @@
 // composed with the latest odometry (tf's map -> odom -> base_link), so the trackers get a pose at
 // the odometry's rate although the filter updates only after enough motion; "airborne" is what the
 // autopilot reports on <robot>/flight_status. Commands go to <robot>/cmd_vel and
-// <robot>/flight_mode.
+// <robot>/flight_mode. An airborne UAV no task commands (a mission that failed half-way, a
+// behaviour tree between nodes) holds its place, as PX4 falls back to Hold when offboard commands
+// stop: the autopilot's own zero-velocity hover lets a gust carry it off (default.yaml seed 8's
+// M210 drifted 30 s into the tower after its mission gave up).
 
 #include <optional>
 #include <string>
@@ -19,6 +22,9 @@ namespace brigade::robot {
 
 struct BusPlatformParams {
   double max_pose_age_s = 0.5;  ///< an older pose is not "localized" (a dead odometry)
+  double idle_hold_after_s = 1.0;  ///< UAVs: no command for this long, airborne and not landing: hold the place
+  double idle_hold_gain_1_s = 1.0;  ///< speed per metre off the held place [1/s]
+  double idle_hold_speed_m_s = 1.0;
 };
 
 class BusPlatform final : public tasks::Platform {
@@ -46,6 +52,11 @@ class BusPlatform final : public tasks::Platform {
   std::optional<msgs::FlightStatus> flight_;
   std::optional<Eigen::Vector3d> wind_;  ///< from the team state the station relays
   const SeparationGuard* guard_ = nullptr;
+  void idleHold();
+  void publish(const msgs::VelocityCommand& command);
+  Time last_command_{};
+  bool landing_ = false;  ///< a Land was sent and the autopilot still reports airborne
+  std::optional<Eigen::Vector3d> idle_at_;  ///< where the idle hold keeps the UAV
   std::vector<comm::Subscription> subscriptions_;
 };
 

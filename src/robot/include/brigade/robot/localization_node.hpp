@@ -63,6 +63,7 @@ class LocalizationNode {
   LocalTangentPlane enu_;
   Pose3 imu_mounting_;
   Pose3 lidar_mounting_;
+  double altimeter_height_m_ = 0;  ///< the altimeter above base_link
   bool raw_scans_ = false;  ///< odometry_source simulated: the raw sweep, not LOAM's
   localization::LocalizerParams params_;
   localization::Localizer filter_;

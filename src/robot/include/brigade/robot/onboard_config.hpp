@@ -41,6 +41,9 @@ struct OnboardConfig {
   std::string kind = "uav";       ///< uav or ugv
   Mounting lidar;
   Mounting imu;
+  /// The altimeter's mounting: its range starts there, not at base_link (only the height counts:
+  /// it looks straight down).
+  Mounting altimeter;
   std::string odometry_source = "loam";  ///< loam (the LOAM node) or simulated (the simulator's stand-in)
   odometry::OdometryParams odometry;
   bool odometry_uses_gyro = true;  ///< predict and deskew rotations with the IMU's rates

@@ -3,7 +3,9 @@
 // autopilot. With the station's hold order (<robot>/hold) it backs away from the UAV it must
 // keep clear of (positions from the relayed team/state); when the team state is stale (a comm
 // outage) it keeps to its own sector and altitude band from the team file, so UAVs stay apart
-// without the station.
+// without the station. Held, it backs away only into free space of the prior map (a UAV held
+// behind a window backed into the wall) and otherwise holds where the hold found it: a zero
+// velocity lets a gust carry it off.
 
 #include <optional>
 #include <string>
@@ -11,6 +13,7 @@
 
 #include "brigade/comm/bus.hpp"
 #include "brigade/core/angles.hpp"
+#include "brigade/map/nav_grid.hpp"
 #include "brigade/msgs/msgs.hpp"
 #include "brigade/robot/team_config.hpp"
 
@@ -21,16 +24,22 @@ struct SeparationGuardParams {
   double back_off_speed_m_s = 0.8;  ///< while held, away from the other UAV
   double clear_distance_m = 6.0;    ///< held and farther than this from it: hover
   double return_speed_m_s = 0.5;    ///< outside its sector or band: back in at this speed
+  double back_off_check_m = 1.5;    ///< backs away only when the point this far along is free
+  double hold_gain_1_s = 1.0;       ///< while held and not backing away: speed per metre off the hold point
 };
 
 class SeparationGuard {
  public:
+  /// `navigation` (the planner's grid, inflated by the robot's margin; may be null) tells where
+  /// backing away is safe; it must outlive the guard.
   SeparationGuard(comm::Bus& bus, std::string robot, GroundBox sector, std::vector<double> altitude_band,
-                  SeparationGuardParams params = {});
+                  const map::NavGrid* navigation = nullptr, SeparationGuardParams params = {});
   /// The command the autopilot gets for `command` at pose `me` (map frame), in the same frame.
   msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me) const;
   bool held() const { return hold_ && hold_->hold; }
   bool teamStale() const;
+  /// No inflated obstacle within back_off_check_m of `p` along `direction`.
+  bool freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const;
   /// Commands changed so far (held or kept in the sector).
   std::uint64_t interventions() const { return interventions_; }
 
@@ -39,7 +48,9 @@ class SeparationGuard {
   std::string robot_;
   GroundBox sector_;
   std::vector<double> band_;
+  const map::NavGrid* navigation_;
   SeparationGuardParams params_;
+  mutable std::optional<Eigen::Vector3d> hold_point_;  ///< where the current hold keeps it
   std::optional<msgs::HoldCommand> hold_;
   std::optional<msgs::TeamState> team_;
   mutable std::uint64_t interventions_ = 0;

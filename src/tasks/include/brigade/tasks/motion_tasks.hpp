@@ -30,8 +30,8 @@ struct MotionTaskParams {
   /// A goal inside inflated space (an attack point close to a facade) moves to the nearest free
   /// cell within this distance instead of being flown into; farther: refused.
   double goal_free_radius_m = 3.0;
-  /// A UAV goal with a heading is reached when the nose is within this of it too (turning in
-  /// place at the goal for at most yaw_timeout_s, then it succeeds anyway).
+  /// A goal with a heading is reached when the nose is within this of it too (turning in place
+  /// at the goal for at most yaw_timeout_s, then it succeeds anyway).
   double yaw_tolerance_rad = 0.15;
   double yaw_timeout_s = 10.0;
   /// The hold at the goal while turning there: a PI servo, as a P pull of 1 1/s let a 3.6 m/s
@@ -39,13 +39,21 @@ struct MotionTaskParams {
   double yaw_hold_gain_1_s = 1.5;
   double yaw_hold_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
   double yaw_hold_speed_m_s = 1.5;
+  /// A straight goal (a window) holds its line with a PI servo across it: the tracker's P pull
+  /// left gusts and a steady sag 0.3 m of a 2 m window's 0.46 m margin for an M210.
+  double line_gain_1_s = 2.5;
+  double line_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
+  double line_speed_m_s = 1.0;     ///< speed limit of the servo across the line
   void visit(ParamVisitor& v) {
+    v.value("line_gain_1_s", line_gain_1_s, "straight goals: speed across the line per metre off it [1/s]", positive<double>());
+    v.value("line_integral_1_s", line_integral_1_s, "straight goals: integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("line_speed_m_s", line_speed_m_s, "straight goals: speed limit across the line [m/s]", positive<double>());
     v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
     v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
     v.value("land_timeout_s", land_timeout_s, "Land aborts after [s]", positive<double>());
     v.value("stall_timeout_s", stall_timeout_s, "GoToGoal aborts without 0.2 m of progress for [s]", positive<double>());
     v.value("goal_free_radius_m", goal_free_radius_m, "how far a goal inside inflated space may move to free space [m]", {.min = 0.0, .max = 20.0});
-    v.value("yaw_tolerance_rad", yaw_tolerance_rad, "a UAV goal's heading is reached within [rad]", {.min = 0.01, .max = 3.2});
+    v.value("yaw_tolerance_rad", yaw_tolerance_rad, "a goal's heading is reached within [rad]", {.min = 0.01, .max = 3.2});
     v.value("yaw_timeout_s", yaw_timeout_s, "longest turn in place at the goal [s]", {.min = 0.0, .max = 120.0});
     v.value("yaw_hold_gain_1_s", yaw_hold_gain_1_s, "hold at the goal while turning: speed per metre off it [1/s]", positive<double>());
     v.value("yaw_hold_integral_1_s", yaw_hold_integral_1_s, "hold at the goal while turning: integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
@@ -110,7 +118,9 @@ class LandTask final : public Task<LandGoal, LandFeedback, LandResult> {
 };
 
 /// Goes to a waypoint along a global plan; CANCELED (not accepted) when there is no path. A UAV
-/// goal with a yaw ends once the nose points that way too (turning in place at the goal).
+/// goal with a yaw ends once the nose points that way too (turning in place at the goal; the UGV
+/// too). A UAV
+/// goal with a straight clearance flies the line instead, neither planned nor re-planned.
 class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalResult> {
  public:
   /// `planner` plans on the prior map (3D for UAVs, the floor slice for the UGV).
@@ -140,6 +150,8 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
     std::optional<planning::LocalPlan> ready;
   };
   void track(std::vector<Eigen::Vector3d> path);
+  /// A straight goal: the line's clearance on the prior map, and the line as the plan.
+  std::string checkStraight(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double clearance_m);
   void stepLocal(Time now, const Eigen::Vector3d& p);
   void applyLocal(const planning::LocalPlan& plan, const Eigen::Vector3d& p);
 
@@ -158,6 +170,9 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
   Time last_step_, last_progress_, next_local_;
   std::optional<Time> arrived_;  ///< when the position was reached (turning to the heading since)
   control::PiServo hold_servo_;  ///< holds the goal while turning there
+  control::PiServo line_servo_;  ///< holds a straight goal's line
+  /// A straight goal's command: along the line towards the goal, the servo across it.
+  msgs::VelocityCommand straightCommand(const PlatformState& s, double dt, Time now);
   double best_remaining_ = 0, travelled_ = 0;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   planning::LocalPlanner* local_ = nullptr;

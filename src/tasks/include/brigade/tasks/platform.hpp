@@ -18,6 +18,9 @@ struct PlatformState {
   bool airborne = false;   ///< UAVs: flying (off the ground, autopilot in the air)
   /// The mean wind the station's anemometer measured, map axes [m/s]; nothing without one.
   std::optional<Eigen::Vector3d> wind;
+  /// UAVs: the station holds it apart from another UAV (its commands are overridden meanwhile:
+  /// no progress then is not a stall).
+  bool held = false;
 };
 
 class Platform {

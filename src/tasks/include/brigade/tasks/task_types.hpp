@@ -37,6 +37,10 @@ struct GoToGoalGoal {
   double tolerance_m = 0.3;
   bool hold_yaw = false;                               ///< UAVs: keep `yaw` on the way too, not only at the goal
   std::optional<double> max_speed_m_s;                 ///< UAVs: a lower horizontal speed limit
+  /// UAVs: fly the straight line to the waypoint instead of planning, refused unless every point
+  /// of it keeps this much clearance on the prior map [m]: a window the planner's inflation,
+  /// sized for the open field, closes (a 2 m window has no free cell for a 1.2 m margin).
+  std::optional<double> straight_clearance_m;
 };
 struct GoToGoalFeedback {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();

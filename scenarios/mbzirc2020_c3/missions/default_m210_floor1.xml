@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<!-- The default trial's second M210 (water): the tower's first floor, indoors (16 points),
+     entered through the north UAV window (x 2.5..4.5, z 6..8): the other M210 takes the south
+     window to the floor above, and the station holds UAVs closer than 5 m, slabs or not; then
+     out the same way, home and land. -->
+<root BTCPP_format="4" main_tree_to_execute="M210Floor1Mission">
+  <include path="default_common.xml"/>
+  <BehaviorTree ID="M210Floor1Mission">
+    <Sequence name="m210_floor1">
+      <WaitForStart name="wait_for_clearance"/>
+      <TakeOff height="4.0"/>
+      <!-- Any failure on the way in or inside still leaves the room and goes home. -->
+      <ForceSuccess>
+        <Sequence name="floor_1_indoors">
+          <SubTree ID="EnterThroughWindow" name="into_floor_1" outside="3.5;13.0;6.4" inside="3.5;8.0;6.6" facing_in="-1.5708"/>
+          <ForceSuccess>
+            <SubTree ID="TowerFloor1IndoorMission" name="floor_1"/>
+          </ForceSuccess>
+          <SubTree ID="LeaveThroughWindow" name="out_of_floor_1" inside="3.5;8.0;6.6" outside="3.5;13.0;6.4" facing_out="1.5708"/>
+        </Sequence>
+      </ForceSuccess>
+      <SubTree ID="GotoAndLand" name="home" home="{home}"/>
+    </Sequence>
+  </BehaviorTree>
+</root>

@@ -1,0 +1,124 @@
+// A UAV's on-board safety between the tasks and the autopilot: held by the station it backs away
+// only into free space and otherwise holds its place; airborne with no task commanding it, it
+// holds its place until a task or a landing takes over.
+#include <gtest/gtest.h>
+
+#include "brigade/comm/in_process_network.hpp"
+#include "brigade/robot/bus_platform.hpp"
+#include "brigade/robot/separation_guard.hpp"
+
+namespace brigade::robot {
+namespace {
+
+using std::chrono::milliseconds;
+
+/// 20 x 20 x 10 m at 0.2 m with a wall in x 10..10.2, inflated by 1 m.
+map::NavGrid wallGrid() {
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(0, 0, 0);
+  g.resolution = 0.2;
+  g.size = Eigen::Vector3i(100, 100, 50);
+  std::vector<std::uint8_t> obstacle(g.cellCount(), 0);
+  for (int y = 0; y < g.size.y(); ++y)
+    for (int z = 0; z < g.size.z(); ++z) obstacle[g.indexOf({50, y, z})] = 1;
+  return map::NavGrid(g, std::move(obstacle), map::NavGridParams{.inflation_m = 1.0});
+}
+
+struct GuardTest : ::testing::Test {
+  comm::InProcessNetwork net{3};
+  comm::Bus bus{net, "m210_1"};
+  map::NavGrid grid = wallGrid();
+  void holdFor(const std::string& other, const Eigen::Vector3d& other_at) {
+    msgs::TeamState t;
+    t.header.stamp = net.now();
+    msgs::RobotState r;
+    r.robot = other;
+    r.pose.translation() = other_at;
+    r.airborne = true;
+    t.robots.push_back(r);
+    bus.publish("team/state", t);
+    msgs::HoldCommand h;
+    h.header.stamp = net.now();
+    h.robot = "m210_1";
+    h.keep_clear_of = other;
+    bus.publish("m210_1/hold", h);
+    net.runFor(milliseconds(10));
+  }
+  static Pose3 at(const Eigen::Vector3d& p) {
+    Pose3 pose = Pose3::Identity();
+    pose.translation() = p;
+    return pose;
+  }
+  static msgs::VelocityCommand forward() {
+    msgs::VelocityCommand c;
+    c.header.frame_id = "map";
+    c.linear = Eigen::Vector3d(1, 0, 0);
+    return c;
+  }
+};
+
+TEST_F(GuardTest, HeldItBacksAwayIntoFreeSpace) {
+  SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
+  holdFor("m210_2", {3, 5, 4});
+  ASSERT_TRUE(guard.held());
+  const auto v = guard.filter(forward(), at({5, 5, 4})).linear;
+  EXPECT_GT(v.x(), 0.5);  // away from the other UAV, along +x, with the wall 5 m off
+}
+
+TEST_F(GuardTest, HeldWithAWallBehindItHoldsItsPlaceInstead) {
+  // The other UAV is on the open side: backing away means flying into the wall 1.2 m behind.
+  SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
+  holdFor("m210_2", {6.5, 5, 4});
+  const auto first = guard.filter(forward(), at({8.8, 5, 4})).linear;
+  EXPECT_LT(first.norm(), 1e-9);  // at the hold point: no velocity, neither away nor forward
+  // Pushed 0.3 m towards the wall by a gust, it comes back to where the hold found it.
+  const auto pushed = guard.filter(forward(), at({9.1, 5, 4})).linear;
+  EXPECT_LT(pushed.x(), -0.2);
+  // Without the map it backs away as before (the only choice it knows).
+  SeparationGuard blind(bus, "m210_1", {}, {});
+  EXPECT_GT(blind.filter(forward(), at({8.8, 5, 4})).linear.x(), 0.5);
+}
+
+TEST(BusPlatformIdleHold, AnAirborneUavNoTaskCommandsHoldsItsPlace) {
+  comm::InProcessNetwork net{3};
+  comm::Bus bus{net, "m210_1"};
+  BusPlatform platform(bus, "m210_1", true);
+  std::vector<msgs::VelocityCommand> sent;
+  auto sub = bus.subscribe<msgs::VelocityCommand>("m210_1/cmd_vel", [&](const msgs::VelocityCommand& c) { sent.push_back(c); });
+  msgs::Pose correction;
+  correction.header.stamp = net.now();
+  bus.publish("m210_1/map_to_odom", correction);
+  msgs::FlightStatus status;
+  status.mode = msgs::FlightStatus::Mode::InAir;
+  bus.publish("m210_1/flight_status", status);
+  // The UAV drifts east at 0.3 m/s (a gust) while nothing commands it.
+  auto fly = [&](double seconds) {
+    for (int i = 0; i < static_cast<int>(seconds * 10); ++i) {
+      net.runFor(milliseconds(100));
+      msgs::Odometry o;
+      o.header.stamp = net.now();
+      o.pose.translation() = Eigen::Vector3d(0.3 * net.now().seconds(), 0, 5);
+      bus.publish("m210_1/odom", o);
+    }
+    net.runFor(milliseconds(10));
+  };
+  msgs::VelocityCommand task;
+  task.header = {net.now(), "map"};
+  platform.sendVelocity(task);
+  net.runFor(milliseconds(10));
+  sent.clear();
+  fly(0.8);
+  EXPECT_TRUE(sent.empty()) << "a task commanded it 0.8 s ago";
+  fly(2.0);
+  ASSERT_FALSE(sent.empty());
+  EXPECT_LT(sent.back().linear.x(), -0.2) << "back west, towards where the idle hold began";
+  // A landing is the autopilot's: no hold commands while it lands.
+  platform.sendFlightMode(msgs::FlightModeCommand::Action::Land);
+  fly(0.2);
+  sent.clear();
+  fly(3.0);
+  EXPECT_TRUE(sent.empty());
+}
+
+}  // namespace
+}  // namespace brigade::robot
