@@ -7,20 +7,21 @@
 
   <!-- Into a room through a window: to the point outside it facing in (planned), then the
        straight line through it, slowly. The planner's inflation, sized for the open field,
-       closes a 2 m window; the line's clearance is checked for base_link, and the simulator's
+       closes a 2 m window; the line (the window's axis: the UAV is pulled onto it before it
+       advances) has its clearance checked for base_link, and the simulator's
        collision sphere sits one radius above it, so lines fly the base 0.6 m below the window's
        middle. -->
   <BehaviorTree ID="EnterThroughWindow">
     <Sequence name="enter_through_window">
       <GoToGoal name="before_window" waypoint="{outside}" yaw="{facing_in}" tolerance="0.3"/>
-      <FlyThrough name="through_window" waypoint="{inside}" yaw="{facing_in}" clearance="0.35" speed="0.5"/>
+      <FlyThrough name="through_window" from="{outside}" waypoint="{inside}" yaw="{facing_in}" clearance="0.35" speed="1.0"/>
     </Sequence>
   </BehaviorTree>
 
   <BehaviorTree ID="LeaveThroughWindow">
     <Sequence name="leave_through_window">
       <GoToGoal name="behind_window" waypoint="{inside}" yaw="{facing_out}" tolerance="0.3"/>
-      <FlyThrough name="out_of_window" waypoint="{outside}" yaw="{facing_out}" clearance="0.35" speed="0.5"/>
+      <FlyThrough name="out_of_window" from="{inside}" waypoint="{outside}" yaw="{facing_out}" clearance="0.35" speed="1.0"/>
     </Sequence>
   </BehaviorTree>
 

@@ -221,6 +221,16 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   commanded_.setZero();
   velocity_estimate_.setZero();
   seen_from_.reset();
+  indoor_hold_at_ = platform_.state().pose.translation();
+  indoor_hold_ = control::PiServo{indoor_.hold_gain_1_s, indoor_.hold_gain_1_s * indoor_.hold_integral_1_s, indoor_.hold_speed_m_s};
+}
+
+Eigen::Vector3d UavWaterBehaviour::indoorHold(const Pose3& level, double dt) {
+  Eigen::Vector3d off = level.linear().transpose() * (indoor_hold_at_ - level.translation());
+  off.z() = 0;
+  Eigen::Vector3d v = indoor_hold_(off, dt);
+  v.z() = 0;
+  return v;
 }
 
 double UavWaterBehaviour::standoffHold(double dt) {
@@ -268,7 +278,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
         const double s = indoor_.sweep_s;
         const double phase = std::fmod(t, 4 * s);
         const double rate = phase < s || phase >= 3 * s ? indoor_.sweep_rate_rad_s : -indoor_.sweep_rate_rad_s;
-        command(now, Eigen::Vector3d::Zero(), rate);
+        command(now, indoorHold(level, dt), rate);
         if (t > 8 * s) return result.message = "uav_indoor_water: no fire seen while turning", TaskStep::Aborted;
       } else {
         // Across the wall (body y, z) the square's reference advances with its velocity and the
@@ -300,7 +310,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     last_in_reach_ = now;
     if (is_indoor_) {
       const double ahead = std::max(0.5, (level.inverse() * target_).x());
-      command(now, Eigen::Vector3d(0, 0, clampAbs(-indoor_.climb_gain_1_s * miss->z(), indoor_.max_climb_m_s)),
+      command(now, indoorHold(level, dt) + Eigen::Vector3d(0, 0, clampAbs(-indoor_.climb_gain_1_s * miss->z(), indoor_.max_climb_m_s)),
               clampAbs(-indoor_.yaw_gain_1_s * miss->y() / ahead, indoor_.max_yaw_rate_rad_s));
     } else {
       const Eigen::Vector3d v = metric_servo_(-*miss, dt);
@@ -346,7 +356,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     // Pushed out of the jet's reach (a gust): the attack-distance hold brings it back for a while.
     ext_.pump(false);
     locked_ = 0;
-    command(now, Eigen::Vector3d(is_indoor_ ? 0.0 : standoffHold(dt), 0, 0), 0);
+    command(now, is_indoor_ ? indoorHold(level, dt) : Eigen::Vector3d(standoffHold(dt), 0, 0), 0);
     if (toSeconds(now - last_in_reach_) <= (is_indoor_ ? indoor_.lost_s : facade_.lost_s)) return TaskStep::Running;
     result.message = std::string(name) + ": the fire is out of the jet's reach from here";
     return TaskStep::Aborted;
@@ -355,7 +365,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   const Eigen::Vector2d e = zone->center - fire->pixel;
   if (is_indoor_) {
     // Yaw centres it across; the height (z) puts it where the jet drops to at this distance.
-    command(now, Eigen::Vector3d(0, 0, clampAbs(indoor_.gain_m_s_per_px * e.y(), indoor_.max_climb_m_s)),
+    command(now, indoorHold(level, dt) + Eigen::Vector3d(0, 0, clampAbs(indoor_.gain_m_s_per_px * e.y(), indoor_.max_climb_m_s)),
             clampAbs(indoor_.gain_rad_s_per_px * e.x(), indoor_.max_yaw_rate_rad_s));
   } else {
     // Fire to the left (u < u0): move left (+y); fire above (v < v0): climb (+z).

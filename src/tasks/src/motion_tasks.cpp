@@ -117,7 +117,8 @@ std::string GoToGoalTask::check(const GoToGoalGoal& goal) {
   if (goal.straight_clearance_m) {
     checked_moved_ = false;
     checked_target_ = to;
-    return checkStraight(s.pose.translation(), to, *goal.straight_clearance_m);
+    if (goal.straight_from && !goal.straight_from->allFinite()) return "GoToGoal: the straight line's start is not finite";
+    return checkStraight(goal.straight_from.value_or(s.pose.translation()), to, *goal.straight_clearance_m);
   }
   // A goal inside inflated space (an attack point 2.5 m from a facade, for a robot whose margin
   // is wider) goes to the nearest free cell: flying to it as given means flying into the wall.
@@ -188,6 +189,8 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   arrived_.reset();
   hold_servo_ = control::PiServo{params_.yaw_hold_gain_1_s, params_.yaw_hold_gain_1_s * params_.yaw_hold_integral_1_s, params_.yaw_hold_speed_m_s};
   line_servo_ = control::PiServo{params_.line_gain_1_s, params_.line_gain_1_s * params_.line_integral_1_s, params_.line_speed_m_s};
+  line_committed_ = false;
+  line_calm_since_.reset();
   // Results of re-plans for the previous goal are dropped when they arrive.
   ++local_state_->generation;
   local_state_->in_flight = false;
@@ -256,10 +259,20 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
   // Along: the speed limit, slowing to the goal as the tracker's profile would; across: PI.
   const control::UavTrackerParams& tp = uav_.params();
   const double limit = goal_.max_speed_m_s.value_or(tp.max_horizontal_m_s);
-  const double along = std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)});
-  const Eigen::Vector3d on_line = from + axis * axis.dot(p - from);
+  const Eigen::Vector3d on_line = from + axis * std::max(0.0, axis.dot(p - from));
+  const Eigen::Vector3d across = line_servo_(on_line - p, dt);
+  // On the line first: it advances once it has held the line within line_capture_m for
+  // line_calm_s (a lull: gusts change over seconds), and then does not stop half-way (in a
+  // window) because a gust came.
+  const bool calm = (on_line - p).norm() < params_.line_capture_m;
+  if (!line_committed_) {
+    if (!calm) line_calm_since_.reset();
+    else if (!line_calm_since_) line_calm_since_ = now;
+    line_committed_ = line_calm_since_ && toSeconds(now - *line_calm_since_) >= params_.line_calm_s;
+  }
+  const double along = line_committed_ ? std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)}) : 0.0;
   msgs::VelocityCommand c = stopCommand(now);
-  c.linear = along * axis + line_servo_(on_line - p, dt);
+  c.linear = along * axis + across;
   const double yaw = goal_.yaw.value_or(std::atan2(axis.y(), axis.x()));
   c.yaw_rate = std::clamp(tp.yaw_gain * angleDifference(yaw, yawOf(s.pose)), -tp.max_yaw_rate_rad_s, tp.max_yaw_rate_rad_s);
   return c;

@@ -253,6 +253,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
       {required(InputPort<Eigen::Vector3d>("waypoint", "the goal in the map frame, \"x;y;z\"")),
        InputPort<double>("yaw", "heading to hold all along [rad] (default: along the line)"), InputPort<double>("speed", "0.5", "horizontal speed limit [m/s]"),
        InputPort<double>("clearance", "0.8", "least distance from the prior map's obstacles along the line [m]"),
+       InputPort<Eigen::Vector3d>("from", "the line's start, \"x;y;z\" (default: where the UAV is); it is pulled onto the line first"),
        InputPort<double>("tolerance", "0.3", "distance at which the goal is reached [m]"), OutputPort<Eigen::Vector3d>("position", "where the robot ended")},
       "UAVs: fly the straight line to a waypoint, neither planned nor re-planned (a window the planner's inflation closes); CANCELED when the line "
       "passes closer than the clearance to the prior map's obstacles",
@@ -264,6 +265,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
          g.hold_yaw = g.yaw.has_value();
          g.max_speed_m_s = n.getInput<double>("speed").value();
          g.straight_clearance_m = n.getInput<double>("clearance").value();
+         if (auto from = n.getInput<Eigen::Vector3d>("from")) g.straight_from = *from;
          g.tolerance_m = n.getInput<double>("tolerance").value();
          return g;
        },

@@ -207,10 +207,18 @@ struct UavIndoorParams {
   double yaw_gain_1_s = 2.0;        ///< yaw rate per radian of the miss seen from the nozzle [1/s]
   double climb_gain_1_s = 2.0;      ///< climb rate per metre of the miss's height [1/s]
   double pump_tolerance_m = 0.1;    ///< pumps with the miss under this (the opening is 0.3 m)
+  /// The place the attack began is held across the floor (a PI servo): with zero horizontal
+  /// commands the draught under the slab carried an M210 0.6 m into the wall beside its fire.
+  double hold_gain_1_s = 1.0;
+  double hold_integral_1_s = 0.3;  ///< integral over proportional gain [1/s]
+  double hold_speed_m_s = 0.5;
   void visit(ParamVisitor& v) {
     v.value("yaw_gain_1_s", yaw_gain_1_s, "with the jet's miss: yaw rate per radian of it [1/s]", positive<double>());
     v.value("climb_gain_1_s", climb_gain_1_s, "with the jet's miss: climb rate per metre of its height [1/s]", positive<double>());
     v.value("pump_tolerance_m", pump_tolerance_m, "with the jet's miss: pump with it under this [m]", positive<double>());
+    v.value("hold_gain_1_s", hold_gain_1_s, "speed per metre off the place the attack began [1/s]", positive<double>());
+    v.value("hold_integral_1_s", hold_integral_1_s, "that hold's integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("hold_speed_m_s", hold_speed_m_s, "that hold's speed limit [m/s]", positive<double>());
     v.value("gain_rad_s_per_px", gain_rad_s_per_px, "yaw rate per pixel of error [rad/s/px]", positive<double>());
     v.value("max_yaw_rate_rad_s", max_yaw_rate_rad_s, "yaw rate limit [rad/s]", positive<double>());
     v.value("gain_m_s_per_px", gain_m_s_per_px, "climb rate per pixel of vertical error [m/s/px]", positive<double>());
@@ -354,6 +362,10 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();          ///< the last velocity command (level body)
   Eigen::Vector3d velocity_estimate_ = Eigen::Vector3d::Zero();  ///< what the autopilot flies of it now
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
+  Eigen::Vector3d indoor_hold_at_ = Eigen::Vector3d::Zero();  ///< indoors: where the attack began (map)
+  control::PiServo indoor_hold_;
+  /// Indoors: the body-frame velocity across the floor that holds indoor_hold_at_ (z is zero).
+  Eigen::Vector3d indoorHold(const Eigen::Isometry3d& level, double dt);
 };
 
 class UavBlanketBehaviour final : public ExtinguishBehaviour {

@@ -44,10 +44,14 @@ struct MotionTaskParams {
   double line_gain_1_s = 2.5;
   double line_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
   double line_speed_m_s = 1.0;     ///< speed limit of the servo across the line
+  double line_capture_m = 0.15;    ///< it advances only after holding the line within this...
+  double line_calm_s = 1.0;        ///< ...for this long (gusts change over about 3 s)
   void visit(ParamVisitor& v) {
     v.value("line_gain_1_s", line_gain_1_s, "straight goals: speed across the line per metre off it [1/s]", positive<double>());
     v.value("line_integral_1_s", line_integral_1_s, "straight goals: integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
     v.value("line_speed_m_s", line_speed_m_s, "straight goals: speed limit across the line [m/s]", positive<double>());
+    v.value("line_capture_m", line_capture_m, "straight goals: advance only after holding the line within this [m]", positive<double>());
+    v.value("line_calm_s", line_calm_s, "straight goals: for this long [s]", {.min = 0.0, .max = 30.0});
     v.value("takeoff_tolerance_m", takeoff_tolerance_m, "TakeOff succeeds within this of the height [m]", positive<double>());
     v.value("takeoff_timeout_s", takeoff_timeout_s, "TakeOff aborts after [s]", positive<double>());
     v.value("land_timeout_s", land_timeout_s, "Land aborts after [s]", positive<double>());
@@ -171,6 +175,8 @@ class GoToGoalTask final : public Task<GoToGoalGoal, GoToGoalFeedback, GoToGoalR
   std::optional<Time> arrived_;  ///< when the position was reached (turning to the heading since)
   control::PiServo hold_servo_;  ///< holds the goal while turning there
   control::PiServo line_servo_;  ///< holds a straight goal's line
+  std::optional<Time> line_calm_since_;  ///< on the line and calm since
+  bool line_committed_ = false;          ///< advancing along the line (it does not stop in the window)
   /// A straight goal's command: along the line towards the goal, the servo across it.
   msgs::VelocityCommand straightCommand(const PlatformState& s, double dt, Time now);
   double best_remaining_ = 0, travelled_ = 0;

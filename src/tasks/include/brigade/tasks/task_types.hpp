@@ -41,6 +41,9 @@ struct GoToGoalGoal {
   /// of it keeps this much clearance on the prior map [m]: a window the planner's inflation,
   /// sized for the open field, closes (a 2 m window has no free cell for a 1.2 m margin).
   std::optional<double> straight_clearance_m;
+  /// A straight goal's line starts here (a window's axis), not where the UAV happens to be: it
+  /// is pulled onto the line before it advances along it.
+  std::optional<Eigen::Vector3d> straight_from;
 };
 struct GoToGoalFeedback {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
