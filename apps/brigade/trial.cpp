@@ -51,7 +51,7 @@ struct RobotRecord {
 
 /// Robots with the same planning grid share it.
 std::string navigationKey(const robot::OnboardConfig& c) {
-  return fmt::format("{} {} {} {}", c.kind, c.navigation.resolution_m, c.navigation.inflation_m, fmt::join(c.navigation.floor_slice_m, ","));
+  return fmt::format("{} {} {} {} {}", c.kind, c.navigation.resolution_m, c.navigation.inflation_m, c.navigation.body_centre_m, fmt::join(c.navigation.floor_slice_m, ","));
 }
 
 const char* eventName(msgs::TaskEvent::Kind k) {
@@ -208,6 +208,15 @@ nlohmann::json runTrial(const TrialRequest& request) {
     sp.takeoff_max = {team.takeoff_zone.max[0], team.takeoff_zone.max[1]};
   }
   station::Station station(station_bus, std::move(station_robots), sp);
+  // The station has the team's prior map too: occupied cells on the segment between two UAVs (a
+  // slab between floors) keep them from meeting there.
+  station.setStructureBetween([&prior](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double step = 0.5 * prior.geometry().resolution;
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+    for (int i = 1; i < n; ++i)
+      if (prior.atWorld(a + (b - a) * (static_cast<double>(i) / n)) == map::CellState::Occupied) return true;
+    return false;
+  });
 
   // The UAVs' separation, from the truth: airborne and outside the take-off zone.
   double min_separation = std::numeric_limits<double>::infinity();

@@ -8,20 +8,19 @@
   <!-- Into a room through a window: to the point outside it facing in (planned), then the
        straight line through it, slowly. The planner's inflation, sized for the open field,
        closes a 2 m window; the line (the window's axis: the UAV is pulled onto it before it
-       advances) has its clearance checked for base_link, and the simulator's
-       collision sphere sits one radius above it, so lines fly the base 0.6 m below the window's
-       middle. -->
+       advances) has its clearance checked for the body, which sits 0.6 m above base_link (the
+       planners lower obstacles by it), so lines fly the base 0.6 m below the window's middle. -->
   <BehaviorTree ID="EnterThroughWindow">
     <Sequence name="enter_through_window">
       <GoToGoal name="before_window" waypoint="{outside}" yaw="{facing_in}" tolerance="0.3"/>
-      <FlyThrough name="through_window" from="{outside}" waypoint="{inside}" yaw="{facing_in}" clearance="0.35" speed="1.0"/>
+      <FlyThrough name="through_window" from="{outside}" waypoint="{inside}" yaw="{facing_in}" clearance="0.6" speed="1.0"/>
     </Sequence>
   </BehaviorTree>
 
   <BehaviorTree ID="LeaveThroughWindow">
     <Sequence name="leave_through_window">
       <GoToGoal name="behind_window" waypoint="{inside}" yaw="{facing_out}" tolerance="0.3"/>
-      <FlyThrough name="out_of_window" from="{inside}" waypoint="{outside}" yaw="{facing_out}" clearance="0.35" speed="1.0"/>
+      <FlyThrough name="out_of_window" from="{inside}" waypoint="{outside}" yaw="{facing_out}" clearance="0.6" speed="1.0"/>
     </Sequence>
   </BehaviorTree>
 
@@ -56,29 +55,31 @@
   </BehaviorTree>
 
   <!-- One floor of the tower (x -0.1..10.5, y 0.7..10.5 inside): each wall in turn from 3 m
-       until one has a fire, which the sweep that finds it attacks. The sweeps fly base_link in
+       until one has a fire, which the sweep that finds it attacks. Each sweep steps 1 m back at
+       both ends: a fire in a corner is in view for the few seconds confirmation takes (seed 3's
+       west-wall fire sat at the sweep's end and never was). The sweeps fly base_link in
        the band the 1.2 m inflation leaves between slab and ceiling; fires sit 1 m above the slab. -->
   <BehaviorTree ID="TowerFloor1IndoorMission">
     <Fallback name="tower_floor_1">
-      <SubTree ID="IndoorWallMission" name="east_wall" sweep_path="7.4,2.0,6.6 | 7.4,9.2,6.6" facing="0.0"
+      <SubTree ID="IndoorWallMission" name="east_wall" sweep_path="7.4,3,6.6 | 7.4,2,6.6 | 7.4,9.2,6.6 | 7.4,8.2,6.6" facing="0.0"
                wall="10.4,0.8,6.2 | 10.4,10.4,6.2" standoff="-2.5;0;0.3"/>
-      <SubTree ID="IndoorWallMission" name="north_wall" sweep_path="9.2,7.4,6.6 | 1.2,7.4,6.6" facing="1.5708"
+      <SubTree ID="IndoorWallMission" name="north_wall" sweep_path="8.2,7.4,6.6 | 9.2,7.4,6.6 | 1.2,7.4,6.6 | 2.2,7.4,6.6" facing="1.5708"
                wall="10.4,10.4,6.2 | -0.1,10.4,6.2" standoff="0;-2.5;0.3"/>
-      <SubTree ID="IndoorWallMission" name="west_wall" sweep_path="3.0,9.2,6.6 | 3.0,2.0,6.6" facing="3.14159"
+      <SubTree ID="IndoorWallMission" name="west_wall" sweep_path="3,8.2,6.6 | 3,9.2,6.6 | 3,2,6.6 | 3,3,6.6" facing="3.14159"
                wall="0.0,10.4,6.2 | 0.0,0.8,6.2" standoff="2.5;0;0.3"/>
-      <SubTree ID="IndoorWallMission" name="south_wall" sweep_path="1.2,3.8,6.6 | 9.2,3.8,6.6" facing="-1.5708"
+      <SubTree ID="IndoorWallMission" name="south_wall" sweep_path="2.2,3.8,6.6 | 1.2,3.8,6.6 | 9.2,3.8,6.6 | 8.2,3.8,6.6" facing="-1.5708"
                wall="-0.1,0.8,6.2 | 10.4,0.8,6.2" standoff="0;2.5;0.3"/>
     </Fallback>
   </BehaviorTree>
   <BehaviorTree ID="TowerFloor2IndoorMission">
     <Fallback name="tower_floor_2">
-      <SubTree ID="IndoorWallMission" name="east_wall" sweep_path="7.4,2.0,12.0 | 7.4,9.2,12.0" facing="0.0"
+      <SubTree ID="IndoorWallMission" name="east_wall" sweep_path="7.4,3,12 | 7.4,2,12 | 7.4,9.2,12 | 7.4,8.2,12" facing="0.0"
                wall="10.4,0.8,11.0 | 10.4,10.4,11.0" standoff="-2.5;0;0.3"/>
-      <SubTree ID="IndoorWallMission" name="north_wall" sweep_path="9.2,7.4,12.0 | 1.2,7.4,12.0" facing="1.5708"
+      <SubTree ID="IndoorWallMission" name="north_wall" sweep_path="8.2,7.4,12 | 9.2,7.4,12 | 1.2,7.4,12 | 2.2,7.4,12" facing="1.5708"
                wall="10.4,10.4,11.0 | -0.1,10.4,11.0" standoff="0;-2.5;0.3"/>
-      <SubTree ID="IndoorWallMission" name="west_wall" sweep_path="3.0,9.2,12.0 | 3.0,2.0,12.0" facing="3.14159"
+      <SubTree ID="IndoorWallMission" name="west_wall" sweep_path="3,8.2,12 | 3,9.2,12 | 3,2,12 | 3,3,12" facing="3.14159"
                wall="0.0,10.4,11.0 | 0.0,0.8,11.0" standoff="2.5;0;0.3"/>
-      <SubTree ID="IndoorWallMission" name="south_wall" sweep_path="1.2,3.8,12.0 | 9.2,3.8,12.0" facing="-1.5708"
+      <SubTree ID="IndoorWallMission" name="south_wall" sweep_path="2.2,3.8,12 | 1.2,3.8,12 | 9.2,3.8,12 | 8.2,3.8,12" facing="-1.5708"
                wall="-0.1,0.8,11.0 | 10.4,0.8,11.0" standoff="0;2.5;0.3"/>
     </Fallback>
   </BehaviorTree>

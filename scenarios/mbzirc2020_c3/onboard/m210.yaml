@@ -26,6 +26,9 @@ navigation:
   # corner on the way home, default.yaml seed 1; 1.0 met tower_east leaving its facade fire for
   # home, trial2 seed 7. A 2 m window has no free cell left at 1.0: lower it for window entries.)
   inflation_m: 1.2
+  # The collision body's centre above base_link (the body's radius above the landing gear): the
+  # planners lower obstacles by it, so the inflation is the body's margin, not the gear's.
+  body_centre_m: 0.6
   local_planner:
     rate_hz: 10.0
     planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 1.2, scans_kept: 3}

@@ -23,11 +23,15 @@ navigation:
   # Obstacles grow by this on the prior map and in the local grid. The M600 is 0.85 m in radius and
   # the simulator counts contact within 0.9 of it along each axis (0.77 m off a face, 1.08 m off a
   # corner); a path keeps about the inflation less a cell diagonal off faces, so 0.8 was no margin,
-  # and 1.2 left a gust nothing at the annex roof's corner (grand seeds 2 and 10).
-  inflation_m: 1.4
+  # 1.2 left a gust nothing at the annex roof's corner (grand seeds 2 and 10), and 1.4 put the
+  # tracker 1.06 m from tower_south's corner on the way round it (default.yaml seed 9).
+  inflation_m: 1.6
+  # The collision body's centre above base_link (the body's radius above the landing gear): the
+  # planners lower obstacles by it, so the inflation is the body's margin, not the gear's.
+  body_centre_m: 0.85
   local_planner:
     rate_hz: 10.0
-    planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 1.4, scans_kept: 3}
+    planner: {size_m: [12.0, 12.0, 6.0], resolution_m: 0.2, lookahead_m: 5.0, inflation_m: 1.6, scans_kept: 3}
     compute: {mean_ms: 30.0, jitter_ms: 8.0, min_ms: 10.0}
 # Fire perception and extinguishing (robot::FireOnboardConfig): the cameras as calibrated, the
 # nozzle as mounted and the jet as measured on the bench (a 45-degree throw lands 3 m away).

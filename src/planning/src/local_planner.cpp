@@ -60,6 +60,7 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
         for (int x = 0; x < geo.size.x(); ++x) {
           const Eigen::Vector3i c(x, y, z);
           Eigen::Vector3d p = geo.centerOf(c);
+          if (!params_.planar) p.z() += params_.body_centre_m;  // where the body is with the base here
           bool occupied = false;
           for (int l = 0; l < layers && !occupied; ++l) {
             if (params_.planar) p.z() = robot.z() + params_.obstacle_z_min_m + (l + 0.5) * prior_->geometry().resolution;
@@ -73,6 +74,7 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
   for (const auto& scan : scans_)
     for (const auto& pf : scan) {
       Eigen::Vector3d p = pf.cast<double>();
+      if (!params_.planar) p.z() -= params_.body_centre_m;  // the base cell whose body holds it
       if (params_.planar) {
         const double h = p.z() - robot.z();
         if (h < params_.obstacle_z_min_m - res || h > params_.obstacle_z_max_m) continue;

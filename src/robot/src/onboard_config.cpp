@@ -21,6 +21,7 @@ void Mounting::visit(ParamVisitor& v) {
 void NavigationParams::visit(ParamVisitor& v) {
   v.value("resolution_m", resolution_m, "planning grid cell (the prior map resampled) [m]", {.min = 0.05, .max = 2.0});
   v.value("inflation_m", inflation_m, "robot radius plus margin the obstacles grow by [m]", {.min = 0.0, .max = 5.0});
+  v.value("body_centre_m", body_centre_m, "UAVs: the collision body's centre above base_link (obstacles lowered by it) [m]", {.min = 0.0, .max = 5.0});
   v.values("floor_slice_m", floor_slice_m, "UGV: [min, max] heights of the floor slice it plans on [m]", {}, 2);
   v.group("planner", planner, "global planner (Lazy Theta*)");
   v.group("uav_tracker", uav_tracker, "UAV path tracker");

@@ -1,5 +1,7 @@
 #include "brigade/robot/onboard_stack.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "brigade/tasks/extinguish_behaviours.hpp"
@@ -7,9 +9,25 @@
 
 namespace brigade::robot {
 
+namespace {
+/// The map with every cell's state taken from `cells` higher up: where the body would be with
+/// the base in that cell (the top layers take the top cell's state).
+map::VoxelGrid lowered(const map::VoxelGrid& prior, int cells) {
+  if (cells <= 0) return prior;
+  map::VoxelGrid out(prior.geometry());
+  const auto& g = prior.geometry();
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) out.set({x, y, z}, prior.at({x, y, std::min(z + cells, g.size.z() - 1)}));
+  return out;
+}
+}  // namespace
+
 map::NavGrid navigationGrid(const OnboardConfig& config, const map::VoxelGrid& prior) {
   const auto& n = config.navigation;
-  map::VoxelGrid grid = n.resolution_m > prior.geometry().resolution * 1.01 ? map::resampleVoxelGrid(prior, n.resolution_m) : prior;
+  const int shift = config.kind == "uav" ? static_cast<int>(std::lround(n.body_centre_m / prior.geometry().resolution)) : 0;
+  const map::VoxelGrid body = lowered(prior, shift);
+  map::VoxelGrid grid = n.resolution_m > prior.geometry().resolution * 1.01 ? map::resampleVoxelGrid(body, n.resolution_m) : body;
   if (config.kind == "ugv") grid = map::sliceBetween(grid, n.floor_slice_m[0], n.floor_slice_m[1]);
   return map::navGridFromVoxels(grid, map::NavGridParams{.inflation_m = n.inflation_m, .unknown_is_obstacle = false});
 }
@@ -38,6 +56,7 @@ struct OnboardStack::Tasks {
   static planning::LocalPlannerParams localParams(const OnboardConfig& c) {
     planning::LocalPlannerParams p = c.navigation.local_planner.planner;
     p.planar = c.kind == "ugv";
+    if (!p.planar) p.body_centre_m = c.navigation.body_centre_m;
     return p;
   }
 

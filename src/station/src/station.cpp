@@ -185,7 +185,9 @@ void Station::supervise() {
     const auto& sa = states_.at(a.spec.name);
     const auto& sb = states_.at(b.spec.name);
     if (!sa.airborne || !sb.airborne || inTakeoffZone(sa.pose.translation()) || inTakeoffZone(sb.pose.translation())) return std::nullopt;
-    return (sa.pose.translation() - sb.pose.translation()).norm();
+    const double d = (sa.pose.translation() - sb.pose.translation()).norm();
+    if (d < hold_at && structure_between_ && structure_between_(sa.pose.translation(), sb.pose.translation())) return std::nullopt;
+    return d;
   };
   std::vector<bool> was_ordered(robots_.size());
   for (std::size_t j = 0; j < robots_.size(); ++j) was_ordered[j] = robots_[j].held_for.has_value() || robots_[j].braked_for.has_value();

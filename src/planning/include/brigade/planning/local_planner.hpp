@@ -30,6 +30,9 @@ struct LocalPlannerParams {
   double obstacle_z_max_m = 1.2;
   double lookahead_m = 5.0;
   double inflation_m = 0.4;
+  /// 3D: the robot's body centre above the base the planner plans (a UAV's collision body sits
+  /// above its base_link): obstacles are lowered by it, so margins hold for the body [m].
+  double body_centre_m = 0.0;
   int scans_kept = 3;               ///< the latest scans fused into the grid
   double snap_radius_m = 0.6;
   /// The global path is kept (not re-planned from the robot) while it is clear in the window and
@@ -44,6 +47,7 @@ struct LocalPlannerParams {
     v.value("obstacle_z_max_m", obstacle_z_max_m, "planar: highest obstacle height above the base [m]");
     v.value("lookahead_m", lookahead_m, "local goal distance along the global path [m]", positive<double>());
     v.value("inflation_m", inflation_m, "robot radius [m]", {.min = 0.0});
+    v.value("body_centre_m", body_centre_m, "3D: the body's centre above the planned base [m]", {.min = 0.0, .max = 5.0});
     v.value("scans_kept", scans_kept, "latest scans fused", {.min = 1, .max = 50});
     v.value("snap_radius_m", snap_radius_m, "how far a blocked local goal may move [m]", {.min = 0.0});
     v.value("keep_global_within_m", keep_global_within_m, "keep the global path while clear and the robot within this of it [m]", {.min = 0.0});

@@ -27,6 +27,9 @@ struct NavigationParams {
   /// The prior map resampled for planning: 0.2 m cells make the 3D search over the arena slow.
   double resolution_m = 0.4;
   double inflation_m = 0.8;                        ///< robot radius plus margin [m]
+  /// UAVs: the collision body's centre above base_link, which the planners plan: both lower the
+  /// obstacles by it (M600 0.85 m, M210 0.6 m: the body's radius above its landing gear).
+  double body_centre_m = 0.0;
   std::vector<double> floor_slice_m{0.2, 1.0};     ///< UGV: heights of the floor slice it plans on [m]
   planning::GlobalPlannerParams planner;
   control::UavTrackerParams uav_tracker;

@@ -21,6 +21,7 @@
 // (FireOffer); in <robot>/fire_bid (FireBid); the action <robot>/mission (MissionGoal).
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -109,6 +110,13 @@ class Station {
   Station(const Station&) = delete;
   Station& operator=(const Station&) = delete;
 
+  /// Whether solid structure of the prior map (a slab, a wall) lies between two points: two UAVs
+  /// with it between them cannot meet there, and are not held (the M210s attacking the tower's
+  /// first- and second-floor fires work 4.8 m apart, one slab between them). Without it every
+  /// pair within the hold distance is held.
+  using StructureBetween = std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>;
+  void setStructureBetween(StructureBetween between) { structure_between_ = std::move(between); }
+
   /// Sends every mission goal and begins the launch sequence.
   void start();
   const StationStatistics& statistics() const { return stats_; }
@@ -118,6 +126,7 @@ class Station {
 
  private:
   using MissionClient = comm::ActionClient<msgs::MissionGoal, msgs::MissionFeedback, msgs::MissionResult>;
+  StructureBetween structure_between_;
   struct Incident {  ///< a fire as the reports show it, merged across robots
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     double position_trace = 1e18;  ///< of the report the position comes from (the best one)
