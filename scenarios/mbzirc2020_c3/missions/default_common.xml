@@ -32,7 +32,7 @@
     <Sequence name="indoor_wall">
       <Script code="fd_found := false"/>
       <Parallel name="sweep_and_detect" success_count="1" failure_count="1">
-        <FollowPath waypoints="{sweep_path}" yaw="{facing}" speed="{sweep_speed}"/>
+        <FollowPath waypoints="{sweep_path}" yaw="{facing}" speed="{sweep_speed}" tolerance="0.2"/>
         <FireDetection3D duration="{detection_time}" kind="indoor" near="{wall}" within="1.0" found="{fd_found}" fire_position="{fire}"/>
       </Parallel>
       <CheckBool value="{fd_found}"/>
