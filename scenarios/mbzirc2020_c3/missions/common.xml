@@ -2,8 +2,6 @@
 <!-- Sub-missions shared by the robots of the MBZIRC 2020 Challenge 3 team (paper, Section 6).
      Positions are in the map frame, "x;y;z" in metres; paths are "x,y,z | x,y,z | ...". -->
 <root BTCPP_format="4">
-  <!-- The re-tasking trees (OfferedFacadeFire, OfferedOutdoorFire, OfferedIndoorFireUgv). -->
-  <include path="offered.xml"/>
   <!-- Fly an exploration path while looking for a fire; put it out with the blanket from 3 m
        above it. -->
   <BehaviorTree ID="FireOutsideMission">

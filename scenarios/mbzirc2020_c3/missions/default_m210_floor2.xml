@@ -3,6 +3,8 @@
      highest weight), entered through the south UAV window (x 3.9..5.9, z 11..13); then out the
      same way, home and land. -->
 <root BTCPP_format="4" main_tree_to_execute="M210Floor2Mission">
+  <!-- No re-tasking trees: its litre is for the indoor fire (16 or 24 points), not an offered
+       facade (8 or 14), so it refuses offers ("no tree ... in the mission file"). -->
   <include path="default_common.xml"/>
   <BehaviorTree ID="M210Floor2Mission">
     <Sequence name="m210_floor2">

@@ -7,6 +7,8 @@
      the next. -->
 <root BTCPP_format="4" main_tree_to_execute="M600DefaultMission">
   <include path="default_common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="M600DefaultMission">
     <Sequence name="m600">
       <WaitForStart name="wait_for_clearance"/>

@@ -5,6 +5,8 @@
      one has the fire. -->
 <root BTCPP_format="4" main_tree_to_execute="SiarDefaultMission">
   <include path="default_common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="SiarDefaultMission">
     <Sequence name="siar">
       <WaitForStart name="wait_for_start"/>
@@ -22,6 +24,9 @@
         <Sequence name="tower_ground_floor">
           <GoToGoal name="before_tower_door" waypoint="-1.6;4.8;0" tolerance="0.3"/>
           <GoToGoal name="past_tower_door" waypoint="1.4;4.8;0" tolerance="0.4"/>
+          <!-- Round the inner wall's south end (5.2, 4.0) with room to spare: the planner's 0.45 m
+               margin (SIAR is 0.55 m in radius, for the annex's 1.4 m doors) grazed it. -->
+          <GoToGoal name="past_inner_wall" waypoint="5.2;2.4;0" tolerance="0.4"/>
           <SubTree ID="CheckFireFacingAndExtinguish" point="8.4;3.0;0" facing="0.0"/>
         </Sequence>
       </Fallback>

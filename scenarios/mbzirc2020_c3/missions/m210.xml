@@ -2,6 +2,8 @@
 <!-- An M210 (water): the tower's east facade, then home and land. -->
 <root BTCPP_format="4" main_tree_to_execute="M210Mission">
   <include path="common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="M210Mission">
     <Sequence name="m210">
       <WaitForStart name="wait_for_clearance"/>

@@ -2,6 +2,8 @@
 <!-- The second M210 (water): the tower's south facade, then home and land. -->
 <root BTCPP_format="4" main_tree_to_execute="M210SouthMission">
   <include path="common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="M210SouthMission">
     <Sequence name="m210_2">
       <WaitForStart name="wait_for_clearance"/>

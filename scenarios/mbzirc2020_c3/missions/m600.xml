@@ -4,6 +4,8 @@
      ForceSuccess so a failed one does not stop the next (paper, Section 6). -->
 <root BTCPP_format="4" main_tree_to_execute="M600Mission">
   <include path="common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="M600Mission">
     <Sequence name="m600">
       <WaitForStart name="wait_for_clearance"/>

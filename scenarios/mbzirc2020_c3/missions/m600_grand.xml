@@ -5,6 +5,8 @@
      height 2.5 m off the fire sits at the image's top edge (seed 1 saw nothing there). -->
 <root BTCPP_format="4" main_tree_to_execute="M600GrandMission">
   <include path="common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="M600GrandMission">
     <Sequence name="m600">
       <WaitForStart name="wait_for_clearance"/>

@@ -4,6 +4,8 @@
      rules allow a ground-floor fire; the second runs whatever the first found. -->
 <root BTCPP_format="4" main_tree_to_execute="SiarMission">
   <include path="common.xml"/>
+  <!-- The re-tasking trees: this robot takes fires the station offers it. -->
+  <include path="offered.xml"/>
   <BehaviorTree ID="SiarMission">
     <Sequence name="siar">
       <WaitForStart name="wait_for_start"/>

@@ -196,8 +196,12 @@ msgs::FireKind FireTracker::kindAt(const Eigen::Vector3d& p, const Eigen::Vector
     for (; step < std::min(dist, kMaxProbeStepM) && map_->atWorld(q) == map::CellState::Occupied; step += 0.5 * res)
       q = p + unit * step;
   }
-  // Indoors: a ceiling above and walls on most sides.
-  if (castRay(*map_, q, Eigen::Vector3d::UnitZ(), params_.roof_search_m)) {
+  // Indoors: a ceiling above and walls on most sides, seen from free space. A probe that found
+  // none (a plate seen along its wall, 80 degrees off its normal) sits in the wall's own cells,
+  // where every ray hits: default.yaml seed 4's east-facade fire was taken for an indoor one and
+  // offered to the UGV.
+  const bool probe_free = map_->atWorld(q) != map::CellState::Occupied;
+  if (probe_free && castRay(*map_, q, Eigen::Vector3d::UnitZ(), params_.roof_search_m)) {
     int walls = 0;
     for (int k = 0; k < 8; ++k) {
       const double a = k * std::numbers::pi / 4;

@@ -1,5 +1,5 @@
 # The team of retask.yaml: m210_1 (the reporter) has no Offered* trees in its mission file, so it
-# refuses the offer; m210_2 (the helper) includes common.xml and so has OfferedFacadeFire.
+# refuses the offer; m210_2 (the helper) includes offered.xml and so has OfferedFacadeFire.
 datum: [24.4167, 54.4350, 5.0]
 takeoff_zone: {min: [-5.0, -13.0], max: [3.0, -11.0]}
 robots:

@@ -3,6 +3,7 @@
      a wait there (its own mission, which the award suspends and which resumes after it), home. -->
 <root BTCPP_format="4" main_tree_to_execute="HelperMission">
   <include path="../../../../scenarios/mbzirc2020_c3/missions/common.xml"/>
+  <include path="../../../../scenarios/mbzirc2020_c3/missions/offered.xml"/>
   <BehaviorTree ID="HelperMission">
     <Sequence name="m210_2">
       <WaitForStart name="wait_for_clearance"/>

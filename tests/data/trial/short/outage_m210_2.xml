@@ -2,6 +2,7 @@
 <!-- The outage trial's second M210: the south face's first floor, then home and land. -->
 <root BTCPP_format="4" main_tree_to_execute="OutageMission">
   <include path="../../../../scenarios/mbzirc2020_c3/missions/common.xml"/>
+  <include path="../../../../scenarios/mbzirc2020_c3/missions/offered.xml"/>
   <BehaviorTree ID="OutageMission">
     <Sequence name="m210_2">
       <WaitForStart name="wait_for_clearance"/>

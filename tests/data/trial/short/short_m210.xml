@@ -2,6 +2,7 @@
 <!-- The short trial's M210: the south face's ground floor, then home and land. -->
 <root BTCPP_format="4" main_tree_to_execute="ShortMission">
   <include path="../../../../scenarios/mbzirc2020_c3/missions/common.xml"/>
+  <include path="../../../../scenarios/mbzirc2020_c3/missions/offered.xml"/>
   <BehaviorTree ID="ShortMission">
     <Sequence name="m210">
       <WaitForStart name="wait_for_clearance"/>
