@@ -14,6 +14,6 @@ robots:
      sector: {min: [-2.0, -20.0], max: [12.0, 12.0]}, altitude_band: [9.5, 14.0], landing_zone: [-1.0, -12.0, 0.0]}
   - {name: m210_2, onboard: onboard/m210.yaml, start: [2.0, -12.0, 0.0], yaw: 1.5708,
      mission: missions/default_m210_floor1.xml, launch_order: 3, launch_delay_s: 10,
-     sector: {min: [-2.0, -20.0], max: [12.0, 12.0]}, altitude_band: [5.5, 9.0], landing_zone: [2.0, -12.0, 0.0]}
+     sector: {min: [-5.0, -20.0], max: [12.0, 15.0]}, altitude_band: [5.5, 9.0], landing_zone: [2.0, -12.0, 0.0]}
   - {name: siar, onboard: onboard/siar.yaml, start: [-7.2, -8.0, 0.0], yaw: 1.5708,
      mission: missions/default_siar.xml, launch_order: 0, launch_delay_s: 0, landing_zone: [-7.2, -8.0, 0.0]}

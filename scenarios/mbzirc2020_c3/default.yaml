@@ -17,6 +17,10 @@ fire_targets:
   water_opening_m: 0.3
   outdoor_disc_m: 1.0
   blanket_m: 1.5
+# A minute in which the station hears nothing and is not heard (its antenna's cable, say): the
+# robots carry on, and with the team state stale each UAV keeps to its sector and altitude band.
+comm_outages:
+  - {start_s: 150, duration_s: 60, host: station}
 # A narrow take-off zone shared by the UAVs (each lands back on its own start).
 takeoff_zone:
   min: [-5.0, -13.0, 0.0]
