@@ -228,6 +228,10 @@ class WaitForStartNode : public bt::ConditionNode {
 
 void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
   using bt::required;
+  // GoToGoal and FlyThrough share the go_to_goal action and its result.
+  const auto outputPosition = [](TreeNode& n, const GoToGoalResult& r) {
+    if (n.binding("position")) n.setOutput("position", r.position);
+  };
   addTask<TakeOffGoal, TakeOffFeedback, TakeOffResult>(
       f, "TakeOff", {InputPort<double>("height", "2.0", "height above the take-off point [m]")}, "Take off and climb (UAVs); CANCELED when not ready",
       {c ? &c->take_off : nullptr, [](TreeNode& n) { return TakeOffGoal{n.getInput<double>("height").value()}; }, {}});
@@ -245,9 +249,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
          g.tolerance_m = n.getInput<double>("tolerance").value();
          return g;
        },
-       [](TreeNode& n, const GoToGoalResult& r) {
-         if (n.binding("position")) n.setOutput("position", r.position);
-       }});
+       outputPosition});
   addTask<GoToGoalGoal, GoToGoalFeedback, GoToGoalResult>(
       f, "FlyThrough",
       {required(InputPort<Eigen::Vector3d>("waypoint", "the goal in the map frame, \"x;y;z\"")),
@@ -269,9 +271,7 @@ void registerMissionNodes(bt::BehaviorTreeFactory& f, RobotTaskClients* c) {
          g.tolerance_m = n.getInput<double>("tolerance").value();
          return g;
        },
-       [](TreeNode& n, const GoToGoalResult& r) {
-         if (n.binding("position")) n.setOutput("position", r.position);
-       }});
+       outputPosition});
   addTask<FollowPathGoal, FollowPathFeedback, FollowPathResult>(
       f, "FollowPath",
       {required(InputPort<Waypoints>("waypoints", "exploration path, \"x,y,z | x,y,z | ...\"")), InputPort<double>("tolerance", "0.5", "waypoint tolerance [m]"),

@@ -35,17 +35,22 @@ struct FlyingRobot : Platform {
   }
 };
 
-/// An empty 3D prior (24 x 12 x 6 m at 0.2 m), or one with a wall at x = 12 (all heights),
-/// `wall_y` wide from y = 0.
-map::NavGrid airspace(double inflation_m, double wall_y = 0.0) {
+/// A 3D prior of 24 x 12 x 6 m at 0.2 m whose cells at x = 12 are a wall where `wall(y, z)` says so.
+map::NavGrid airspaceWithWall(double inflation_m, const std::function<bool(int, int)>& wall) {
   map::GridGeometry g;
   g.origin = Eigen::Vector3d(0, 0, 0);
   g.resolution = 0.2;
   g.size = Eigen::Vector3i(120, 60, 30);
   std::vector<std::uint8_t> occupied(g.cellCount(), 0);
   for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < static_cast<int>(wall_y / 0.2); ++y) occupied[g.indexOf(Eigen::Vector3i(60, y, z))] = 1;
+    for (int y = 0; y < 60; ++y)
+      if (wall(y, z)) occupied[g.indexOf(Eigen::Vector3i(60, y, z))] = 1;
   return map::NavGrid(g, occupied, map::NavGridParams{.inflation_m = inflation_m, .unknown_is_obstacle = false});
+}
+
+/// An empty prior, or one with the wall at x = 12 (all heights) `wall_y` wide from y = 0.
+map::NavGrid airspace(double inflation_m, double wall_y = 0.0) {
+  return airspaceWithWall(inflation_m, [&](int y, int) { return y < static_cast<int>(wall_y / 0.2); });
 }
 
 /// LIDAR returns from the faces of a box, in the world frame (the sensor at the origin).
@@ -202,17 +207,7 @@ TEST(GoToGoal, AHeadingIsPartOfTheGoal) {
 
 /// A wall at x = 12 across the whole airspace with a 2 x 2 m window (y 5..7, z 2..4).
 map::NavGrid wallWithWindow(double inflation_m) {
-  map::GridGeometry g;
-  g.origin = Eigen::Vector3d(0, 0, 0);
-  g.resolution = 0.2;
-  g.size = Eigen::Vector3i(120, 60, 30);
-  std::vector<std::uint8_t> occupied(g.cellCount(), 0);
-  for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < 60; ++y) {
-      const bool window = y >= 25 && y < 35 && z >= 10 && z < 20;
-      if (!window) occupied[g.indexOf(Eigen::Vector3i(60, y, z))] = 1;
-    }
-  return map::NavGrid(g, occupied, map::NavGridParams{.inflation_m = inflation_m, .unknown_is_obstacle = false});
+  return airspaceWithWall(inflation_m, [](int y, int z) { return !(y >= 25 && y < 35 && z >= 10 && z < 20); });
 }
 
 TEST(GoToGoal, AStraightGoalFliesThroughAWindowThePlannerCannotUse) {
