@@ -78,6 +78,26 @@ double FireTracker::chi2Quantile99(double dof) {
 FireTracker::FireTracker(FireTrackerParams params, const map::VoxelGrid* prior_map)
     : params_(params), map_(prior_map) {}
 
+bool FireTracker::visiblePast(const Eigen::Vector3d& camera, const Eigen::Vector3d& fire) const {
+  if (!map_) return false;
+  // The fire's centre and eight points round it, its rim (an arena fire is 0.6 m across) and
+  // one and a half cells more: the map closes an opening by a cell along its frame (default seed
+  // 8: a window's jamb and lintel cells took the rays 0.15 m inside the real frame). One clear
+  // ray to within half a metre of the fire is a way to see it.
+  const Eigen::Vector3d d = (fire - camera).normalized();
+  const Eigen::Vector3d any = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d u = d.cross(any).normalized(), w = d.cross(u);
+  const double rim = 0.3 + 1.5 * map_->geometry().resolution;
+  for (int k = -1; k < 8; ++k) {
+    const double a = k * std::numbers::pi / 4;
+    const Eigen::Vector3d offset = k < 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rim * (std::cos(a) * u + std::sin(a) * w));
+    const Eigen::Vector3d to = fire + offset - camera;
+    const double length = to.norm() - 0.5;
+    if (length <= 0 || !castRay(*map_, camera, to / to.norm(), length)) return true;
+  }
+  return false;
+}
+
 void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time stamp,
                          const std::function<bool(const Eigen::Vector3d&)>& in_view) {
   // Every (track, measurement) pair inside the gate, nearest first; then greedy assignment, one
@@ -110,10 +130,47 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
     return std::tie(a.d2, a.track, a.meas) < std::tie(b.d2, b.track, b.meas);
   });
+  // A blob whose ranged point lies in front of a confirmed fire, on the ray to it, where the prior
+  // map leaves a way to the fire (an opening), is that fire seen past the opening's edge (a
+  // window's jamb: the LIDAR and the map range the frame, and the centroid, clipped by the corner,
+  // stays on it as the viewer moves, so it passes every still-fire test). It counts as a sighting
+  // of the fire, its range is not fused, and it neither feeds a tentative track nor starts one.
+  // Behind a solid wall the far fire cannot show: the blob is a fire of its own.
+  std::vector<int> seen_past_occluder(measurements.size(), -1);
+  for (std::size_t j = 0; j < measurements.size(); ++j) {
+    const auto& m = measurements[j];
+    if (!usable[j] || m.source == RangeSource::None) continue;
+    const Eigen::Vector3d ray = m.position - m.camera_position;
+    const double r = ray.norm();
+    if (!(r > 1e-6)) continue;
+    const Eigen::Vector3d d = ray / r;
+    const Eigen::Vector3d any = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    Eigen::Matrix<double, 3, 2> across;
+    across.col(0) = d.cross(any).normalized();
+    across.col(1) = d.cross(across.col(0));
+    double best = params_.bearing_gate_chi2;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      const auto& tr = tracks_[i];
+      if (!tr.confirmed) continue;
+      const Eigen::Vector3d x = tr.position();
+      const double R = (x - m.camera_position).norm();
+      if (R < r + params_.occluder_min_gap_m || !visiblePast(m.camera_position, x)) continue;
+      // The measurement's bearing error, carried out to the fire's range, against the fire's own.
+      const double s = R / r;
+      const Eigen::Matrix2d S = across.transpose() * (s * s * m.covariance + tr.covariance()) * across;
+      const Eigen::Vector2d e = across.transpose() * (x - m.camera_position);
+      const double d2 = e.dot(S.ldlt().solve(e));
+      if (d2 <= best) {
+        best = d2;
+        seen_past_occluder[j] = static_cast<int>(i);
+      }
+    }
+  }
   std::vector<int> track_meas(tracks_.size(), -1);
   std::vector<bool> taken(measurements.size(), false);
   for (const auto& p : pairs) {
     if (track_meas[p.track] >= 0 || taken[p.meas]) continue;
+    if (seen_past_occluder[p.meas] >= 0 && !tracks_[p.track].confirmed) continue;
     track_meas[p.track] = static_cast<int>(p.meas);
     taken[p.meas] = true;
     auto& tr = tracks_[p.track];
@@ -123,6 +180,11 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     tr.information_vector += Rinv * m.position;
     remember(tr, m, Rinv, stamp, params_.consistency_window_s);
     tr.best_shared_sigma_m = std::min(tr.best_shared_sigma_m, m.shared_sigma_m);
+  }
+  for (std::size_t j = 0; j < measurements.size(); ++j) {
+    if (taken[j] || seen_past_occluder[j] < 0) continue;
+    taken[j] = true;  // a sighting only; a fire already measured this frame takes nothing more
+    if (auto& slot = track_meas[static_cast<std::size_t>(seen_past_occluder[j])]; slot < 0) slot = static_cast<int>(j);
   }
   // Age every track that was in view: shift its recent-frames history, count misses.
   for (std::size_t i = 0; i < tracks_.size(); ++i) {

@@ -115,6 +115,75 @@ TEST(FireTracker, TwoNearbyFiresStayApart) {
   EXPECT_EQ(det[1].observations, 20u);
 }
 
+// The annex of the default arena, as the prior map has it: its south wall (y 0.6..0.8, up to
+// 3 m) with a window (x -3.8..-2.6, z 1.0..2.2), and the north wall the indoor fire is on.
+map::VoxelGrid annexWalls(bool window) {
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(-8, -14, 0);
+  g.resolution = 0.2;
+  g.size = Eigen::Vector3i(50, 130, 30);
+  map::VoxelGrid grid(g, map::CellState::Free);
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) {
+        const Eigen::Vector3d c = g.centerOf({x, y, z});
+        const bool south = c.y() > 0.6 && c.y() < 0.8 && c.z() < 3.0;
+        const bool opening = window && c.x() > -3.8 && c.x() < -2.6 && c.z() > 1.0 && c.z() < 2.2;
+        if ((south && !opening) || (c.y() > 10.5 && c.y() < 10.7 && c.z() < 3.0)) grid.set({x, y, z}, map::CellState::Occupied);
+      }
+  return grid;
+}
+
+TEST(FireTracker, ABlobRangedOnAWindowFrameInFrontOfAKnownFireIsThatFire) {
+  // Default seed 8: a UAV climbing 12 m south of the annex saw its indoor fire (22 m off) through
+  // the south window; when the blob's centroid came to the jamb, the LIDAR and the map ranged the
+  // frame, and a second "fire" on the outside wall was confirmed and offered to the M600.
+  const Eigen::Vector3d fire(-3.0, 10.4, 1.0);
+  for (const bool window : {true, false}) {
+    const map::VoxelGrid walls = annexWalls(window);
+    FireTracker tracker({}, &walls);
+    auto rng = RandomStream(31).at(0);
+    std::int64_t t = 0;
+    auto ranged = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& cam) {
+      FireMeasurement m = measure(p, cam, 0.1, rng);
+      m.source = RangeSource::Lidar;
+      m.area_m2 = 0.3;
+      return m;
+    };
+    // The fire first (through the window or, without one, as if it were seen elsewhere).
+    for (int k = 0; k < 12; ++k) {
+      const Eigen::Vector3d cam(-4.2, -11.9, 1.0 + 0.1 * k);
+      tracker.update({ranged(fire, cam)}, Time::fromNanoseconds(t += 100'000'000));
+    }
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    ASSERT_TRUE(tracker.tracks()[0].confirmed);
+    for (int k = 0; k < 30; ++k) {
+      const Eigen::Vector3d cam(-4.2 + 0.02 * k, -11.9, 2.2 + 0.05 * k);
+      // Where the ray to the fire crosses the wall's face at y = 0.6.
+      const Eigen::Vector3d on_frame = cam + (fire - cam) * ((0.6 - cam.y()) / (fire.y() - cam.y()));
+      tracker.update({ranged(on_frame, cam)}, Time::fromNanoseconds(t += 100'000'000));
+    }
+    if (window) {
+      ASSERT_EQ(tracker.tracks().size(), 1u);
+      EXPECT_EQ(tracker.tracks()[0].observations, 42u);  // the frame's sightings are the fire's
+      EXPECT_LT((tracker.tracks()[0].position() - fire).norm(), 0.3);  // and its range is not fused
+    } else {
+      // A solid wall hides the far fire: what shows on it is not the fire's (it starts tracks of
+      // its own).
+      EXPECT_EQ(tracker.tracks()[0].observations, 12u);
+      EXPECT_GE(tracker.tracks().size(), 2u);
+      continue;
+    }
+    // A blob as near but off the fire's bearing (2 m to its side at 12 m) is a fire of its own.
+    for (int k = 0; k < 12; ++k) {
+      const Eigen::Vector3d cam(-2.7 + 0.05 * k, -11.9, 5.2);
+      tracker.update({ranged(Eigen::Vector3d(-1.0, 0.6, 2.0), cam)}, Time::fromNanoseconds(t += 100'000'000));
+    }
+    ASSERT_EQ(tracker.tracks().size(), 2u);
+    EXPECT_TRUE(tracker.tracks()[1].confirmed);
+  }
+}
+
 TEST(FireTracker, TransientsAndViewpointBoundGlintsDoNotConfirm) {
   FireTracker tracker;
   auto rng = RandomStream(11).at(0);

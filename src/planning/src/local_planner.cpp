@@ -120,11 +120,19 @@ LocalPlan LocalPlanner::plan(const Eigen::Vector3d& robot, const std::vector<Eig
   // from the robot's cell would anchor the new path where the wind has pushed the robot, so the
   // tracker would never see (nor take back) the drift (trial1: an M600 sweeping a facade at 0.6 m/s
   // drifted 2 m off its path into tower_west, re-plan by re-plan).
-  if (at.distance_m <= params_.keep_global_within_m) {
+  // Farther off, it is kept too while the straight way back to it is clear: a path searched from
+  // the robot heads for the look-ahead point, which takes the drift back at a fifth of the
+  // tracker's cross-track gain, and a gust that lasts outruns it (default seed 14: an M600 pushed
+  // 2 m off its way over the annex met the AC unit, re-plan by re-plan).
+  const CellMask inflated{grid.blockedMask().data(), geo.size};
+  const bool way_back = params_.return_to_global && at.distance_m > params_.keep_global_within_m && [&] {
+    const Eigen::Vector3i a = geo.cellOf(flat(robot)), b = geo.cellOf(flat(at.closest));
+    return geo.contains(a) && geo.contains(b) && lineOfSight(inflated, a, b);
+  }();
+  if (at.distance_m <= params_.keep_global_within_m || way_back) {
     std::vector<Eigen::Vector3d> along{at.closest};
     for (const auto& v : verticesAhead(global_path, at, ahead)) along.push_back(global_path[v.index]);
     along.push_back(goal);
-    const CellMask inflated{grid.blockedMask().data(), geo.size};
     bool clear = true;
     for (std::size_t i = 0; i + 1 < along.size() && clear; ++i) {
       const Eigen::Vector3i a = geo.cellOf(flat(along[i])), b = geo.cellOf(flat(along[i + 1]));

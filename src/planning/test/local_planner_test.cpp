@@ -58,11 +58,24 @@ TEST(LocalPlanner, KeepsTheClearGlobalPathForARobotPushedOffIt) {
   EXPECT_NEAR((kept.path.front() - Eigen::Vector3d(4, 0, 2)).norm(), 0.0, 1e-9);
   for (const auto& q : kept.path) EXPECT_NEAR(q.y(), 0.0, 1e-9) << q.transpose();
   EXPECT_NEAR(kept.local_goal.x(), 9.0, 0.2);
-  // Farther off than keep_global_within_m: searched from the robot.
-  const auto searched = local.plan({4, 2.5, 2}, global);
-  ASSERT_TRUE(searched.found) << searched.failure;
-  EXPECT_FALSE(searched.follows_global);
-  EXPECT_NEAR((searched.path.front() - Eigen::Vector3d(4, 2.5, 2)).norm(), 0.0, 1e-9);
+  // Farther off than keep_global_within_m with the way back clear: kept, the tracker takes it back.
+  const auto back = local.plan({4, 2.5, 2}, global);
+  ASSERT_TRUE(back.found) << back.failure;
+  EXPECT_TRUE(back.follows_global);
+  EXPECT_NEAR((back.path.front() - Eigen::Vector3d(4, 0, 2)).norm(), 0.0, 1e-9);
+  // ... and with a wall between the robot and the path (off the path's own inflation): searched
+  // from the robot. So it is without return_to_global.
+  {
+    LocalPlanner walled(p, nullptr);
+    walled.addCloud(boxCloud({2.0f, 1.2f, 0.0f}, {6.0f, 1.6f, 4.0f}), Pose3::Identity());
+    const auto searched = walled.plan({4, 2.5, 2}, global);
+    ASSERT_TRUE(searched.found) << searched.failure;
+    EXPECT_FALSE(searched.follows_global);
+    EXPECT_NEAR((searched.path.front() - Eigen::Vector3d(4, 2.5, 2)).norm(), 0.0, 1e-9);
+    LocalPlannerParams off = p;
+    off.return_to_global = false;
+    EXPECT_FALSE(LocalPlanner(off, nullptr).plan({4, 2.5, 2}, global).follows_global);
+  }
   // An obstacle on the global path in the window: searched around it, not kept.
   local.addCloud(boxCloud({6.0f, -1.0f, 0.0f}, {7.0f, 1.0f, 4.0f}), Pose3::Identity());
   const auto around = local.plan({4, 0.8, 2}, global);

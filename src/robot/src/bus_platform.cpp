@@ -29,6 +29,9 @@ tasks::PlatformState BusPlatform::state() const {
   s.stamp = latest->header.stamp;
   s.localized = (bus_->now() - latest->header.stamp).count() * 1e-9 <= params_.max_pose_age_s &&
                 poses_.health() != msgs::LocalizationHealth::Lost;
+  const Time before = latest->header.stamp - std::chrono::nanoseconds(static_cast<std::int64_t>(params_.velocity_span_s * 1e9));
+  if (const auto earlier = poses_.at(before, 0.5 * params_.velocity_span_s))
+    s.velocity = (latest->pose.translation() - earlier->translation()) / params_.velocity_span_s;
   return s;
 }
 

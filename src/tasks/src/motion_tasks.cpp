@@ -188,7 +188,7 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   local_failures_ = 0;
   arrived_.reset();
   hold_servo_ = control::PiServo{params_.yaw_hold_gain_1_s, params_.yaw_hold_gain_1_s * params_.yaw_hold_integral_1_s, params_.yaw_hold_speed_m_s};
-  line_servo_ = control::PiServo{params_.line_gain_1_s, params_.line_gain_1_s * params_.line_integral_1_s, params_.line_speed_m_s};
+  line_servo_ = control::PiServo{params_.line_gain_1_s, params_.line_gain_1_s * params_.line_integral_1_s, params_.line_speed_m_s, params_.line_damping};
   line_committed_ = false;
   line_calm_since_.reset();
   // Results of re-plans for the previous goal are dropped when they arrive.
@@ -260,16 +260,20 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
   const control::UavTrackerParams& tp = uav_.params();
   const double limit = goal_.max_speed_m_s.value_or(tp.max_horizontal_m_s);
   const Eigen::Vector3d on_line = from + axis * std::max(0.0, axis.dot(p - from));
-  const Eigen::Vector3d across = line_servo_(on_line - p, dt);
   // On the line first: it advances once it has held the line within line_capture_m for
   // line_calm_s (a lull: gusts change over seconds), and then does not stop half-way (in a
-  // window) because a gust came.
+  // window) because a gust came. Until then it holds the line's start.
   const bool calm = (on_line - p).norm() < params_.line_capture_m;
   if (!line_committed_) {
     if (!calm) line_calm_since_.reset();
     else if (!line_calm_since_) line_calm_since_ = now;
     line_committed_ = line_calm_since_ && toSeconds(now - *line_calm_since_) >= params_.line_calm_s;
+    // What the hold integrated along the line would push it on or back: only the part across stays.
+    if (line_committed_) line_servo_.integral -= axis * axis.dot(line_servo_.integral);
   }
+  const Eigen::Vector3d velocity = s.velocity.value_or(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d across = line_committed_ ? line_servo_(on_line - p, dt, velocity - axis * axis.dot(velocity))
+                                                 : line_servo_(from - p, dt, velocity);
   const double along = line_committed_ ? std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)}) : 0.0;
   msgs::VelocityCommand c = stopCommand(now);
   c.linear = along * axis + across;

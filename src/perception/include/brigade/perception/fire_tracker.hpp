@@ -55,6 +55,11 @@ struct FireTrackerParams {
   /// confirmed a fire from 28 m, 0.85 m off, and the M600 went there first).
   double min_position_std_m = 0.05;
   int drop_after_misses = 15;      ///< tentative tracks unseen this many frames in view go
+  /// A ranged blob on the bearing of a confirmed fire (chi-square, 2 dof, 99.9 %), at least this
+  /// much nearer, with a way to the fire in the prior map, is that fire seen past an opening's
+  /// edge, not a new fire.
+  double bearing_gate_chi2 = 13.82;
+  double occluder_min_gap_m = 1.0;
   double min_temperature_celsius = 0;  ///< measurements of cooler blobs are ignored
   // Kind from the position against the prior map.
   double ground_z = 0.0;             ///< the arena's ground height [m]
@@ -72,6 +77,8 @@ struct FireTrackerParams {
     v.check(consistency_window_s >= min_track_seconds, "consistency_window_s", "must be at least min_track_seconds");
     v.value("min_area_m2", min_area_m2, "measurements of smaller blobs are ignored [m^2]", {.min = 0.0});
     v.value("min_position_std_m", min_position_std_m, "no track axis is reported tighter than this [m]", {.min = 0.0});
+    v.value("bearing_gate_chi2", bearing_gate_chi2, "a nearer blob on a confirmed fire's bearing is that fire (chi-square, 2 dof)", positive<double>());
+    v.value("occluder_min_gap_m", occluder_min_gap_m, "a blob on a confirmed fire's bearing is taken for it when at least this much nearer [m]", positive<double>());
     v.value("drop_after_misses", drop_after_misses, "tentative tracks missed this many frames are dropped", {.min = 1});
     v.value("min_temperature_celsius", min_temperature_celsius, "measurements of cooler blobs are ignored [deg C]");
     v.value("ground_z", ground_z, "ground height of the arena [m]");
@@ -140,6 +147,10 @@ class FireTracker {
   static double chi2Quantile99(double dof);
 
  private:
+  /// The prior map leaves a straight way from the camera to within half a metre of the fire
+  /// (false without a map).
+  bool visiblePast(const Eigen::Vector3d& camera, const Eigen::Vector3d& fire) const;
+
   FireTrackerParams params_;
   const map::VoxelGrid* map_;
   std::vector<FireTrack> tracks_;

@@ -38,6 +38,8 @@ struct LocalPlannerParams {
   /// The global path is kept (not re-planned from the robot) while it is clear in the window and
   /// the robot is within this of it; 0: always search from the robot.
   double keep_global_within_m = 2.0;
+  /// Farther off, the clear global path is kept too while the straight way back to it is clear.
+  bool return_to_global = true;
   LazyThetaStarParams search;
   void visit(ParamVisitor& v) {
     v.value("size_m", size_m, "window size around the robot [m]");
@@ -50,6 +52,7 @@ struct LocalPlannerParams {
     v.value("body_centre_m", body_centre_m, "3D: the body's centre above the planned base [m]", {.min = 0.0, .max = 5.0});
     v.value("scans_kept", scans_kept, "latest scans fused", {.min = 1, .max = 50});
     v.value("snap_radius_m", snap_radius_m, "how far a blocked local goal may move [m]", {.min = 0.0});
+    v.value("return_to_global", return_to_global, "farther off, keep the clear global path while the way back to it is clear");
     v.value("keep_global_within_m", keep_global_within_m, "keep the global path while clear and the robot within this of it [m]", {.min = 0.0});
     v.group("search", search, "Lazy Theta* parameters of the local search");
     v.check((size_m.array() > 0).all(), "size_m", "must be positive on every axis");

@@ -22,6 +22,9 @@ namespace brigade::robot {
 
 struct BusPlatformParams {
   double max_pose_age_s = 0.5;  ///< an older pose is not "localized" (a dead odometry)
+  /// The velocity is the mean over this span of poses (two odometry periods: smooth enough for
+  /// the servos' damping, and a tenth of a second late) [s].
+  double velocity_span_s = 0.2;
   double idle_hold_after_s = 1.0;  ///< UAVs: no command for this long, airborne and not landing: hold the place
   double idle_hold_gain_1_s = 1.0;  ///< speed per metre off the held place [1/s]
   double idle_hold_speed_m_s = 1.0;

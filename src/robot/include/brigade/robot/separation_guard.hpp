@@ -5,7 +5,8 @@
 // outage) it keeps to its own sector and altitude band from the team file, so UAVs stay apart
 // without the station. Held, it backs away only into free space of the prior map (a UAV held
 // behind a window backed into the wall) and otherwise holds where the hold found it: a zero
-// velocity lets a gust carry it off.
+// velocity lets a gust carry it off. A hold that finds it inside the prior map's inflation (in a
+// window) waits until it is through.
 
 #include <optional>
 #include <string>

@@ -39,16 +39,22 @@ struct MotionTaskParams {
   double yaw_hold_gain_1_s = 1.5;
   double yaw_hold_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
   double yaw_hold_speed_m_s = 1.5;
-  /// A straight goal (a window) holds its line with a PI servo across it: the tracker's P pull
-  /// left gusts and a steady sag 0.3 m of a 2 m window's 0.46 m margin for an M210.
-  double line_gain_1_s = 2.5;
+  /// A straight goal (a window) holds its line with a damped PI servo across it: the tracker's P
+  /// pull left gusts and a steady sag 0.3 m of a 2 m window's 0.46 m margin for an M210; an
+  /// undamped gain of 2.5 behind the autopilot's 0.4 s lag swung it 0.7 m from side to side in
+  /// gusts, and a 1 m/s limit let the strongest gusts through (default seeds 7 and 15). Before it
+  /// advances, it holds the line's start the same way (not only the line: a gust along it carried
+  /// the M210 towards the window while it waited).
+  double line_gain_1_s = 4.0;
   double line_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
-  double line_speed_m_s = 1.0;     ///< speed limit of the servo across the line
+  double line_damping = 1.0;       ///< speed taken off per m/s of drift (when the velocity is known)
+  double line_speed_m_s = 2.0;     ///< speed limit of the servo across the line
   double line_capture_m = 0.15;    ///< it advances only after holding the line within this...
   double line_calm_s = 1.0;        ///< ...for this long (gusts change over about 3 s)
   void visit(ParamVisitor& v) {
     v.value("line_gain_1_s", line_gain_1_s, "straight goals: speed across the line per metre off it [1/s]", positive<double>());
     v.value("line_integral_1_s", line_integral_1_s, "straight goals: integral over proportional gain [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("line_damping", line_damping, "straight goals: speed taken off per m/s of drift across the line", {.min = 0.0, .max = 10.0});
     v.value("line_speed_m_s", line_speed_m_s, "straight goals: speed limit across the line [m/s]", positive<double>());
     v.value("line_capture_m", line_capture_m, "straight goals: advance only after holding the line within this [m]", positive<double>());
     v.value("line_calm_s", line_calm_s, "straight goals: for this long [s]", {.min = 0.0, .max = 30.0});

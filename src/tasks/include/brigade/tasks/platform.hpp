@@ -15,6 +15,8 @@ struct PlatformState {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< localized, map frame
   Time stamp;
   bool localized = false;  ///< a pose estimate is available and recent
+  /// Map frame, from the poses of the last fraction of a second [m/s]; nothing without them.
+  std::optional<Eigen::Vector3d> velocity;
   bool airborne = false;   ///< UAVs: flying (off the ground, autopilot in the air)
   /// The mean wind the station's anemometer measured, map axes [m/s]; nothing without one.
   std::optional<Eigen::Vector3d> wind;
