@@ -41,10 +41,17 @@ void BusPlatform::idleHold() {
     idle_at_.reset();
     return;
   }
-  if (!idle_at_) idle_at_ = s.pose.translation();
+  const Time now = bus_->now();
+  if (!idle_at_) {
+    idle_at_ = s.pose.translation();
+    idle_servo_ = control::PiServo{params_.idle_hold_gain_1_s, params_.idle_hold_gain_1_s * params_.idle_hold_integral_1_s,
+                                   params_.idle_hold_speed_m_s, params_.idle_hold_damping};
+    idle_step_ = now;
+  }
   msgs::VelocityCommand c;
-  c.header = {bus_->now(), "map"};
-  c.linear = (params_.idle_hold_gain_1_s * (*idle_at_ - s.pose.translation())).cwiseMax(-params_.idle_hold_speed_m_s).cwiseMin(params_.idle_hold_speed_m_s);
+  c.header = {now, "map"};
+  c.linear = idle_servo_(*idle_at_ - s.pose.translation(), toSeconds(now - idle_step_), s.velocity.value_or(Eigen::Vector3d::Zero()));
+  idle_step_ = now;
   publish(c);
 }
 
@@ -58,7 +65,7 @@ void BusPlatform::publish(const msgs::VelocityCommand& command) {
   if (guard_) {
     const auto s = state();
     if (s.localized && s.airborne) {
-      bus_->publish(robot_ + "/cmd_vel", guard_->filter(command, s.pose));
+      bus_->publish(robot_ + "/cmd_vel", guard_->filter(command, s.pose, s.velocity));
       return;
     }
   }

@@ -189,6 +189,7 @@ void OnboardStack::report() {
   st.robot = name_;
   st.kind = config_.platform == "m600" ? msgs::RobotKind::M600 : config_.platform == "siar" ? msgs::RobotKind::Siar : msgs::RobotKind::M210;
   st.pose = s.pose;
+  st.velocity = s.velocity.value_or(Eigen::Vector3d::Zero());
   st.airborne = s.airborne;
   if (const auto& p = extinguisher_->payload()) {
     st.water_litres = p->water_litres;
@@ -204,7 +205,9 @@ void OnboardStack::report() {
   bus_->publish(name_ + "/state", std::move(st));
   for (const auto& f : perception_->tracks())
     if (tasks_->detect.confirmed(f)) bus_->publish(name_ + "/fires", responder_->flagged(f));
-  bus_->callAfter(std::chrono::milliseconds(500), [this, alive = alive_] {
+  // 5 Hz: at 2 Hz the station judged separations from positions up to 0.5 s old, 2 m at the
+  // 4 m/s two UAVs close at (default seed 19).
+  bus_->callAfter(std::chrono::milliseconds(200), [this, alive = alive_] {
     if (*alive) report();
   });
 }

@@ -25,7 +25,8 @@ bool SeparationGuard::teamStale() const {
   return !team_ || (bus_->now() - team_->header.stamp).count() * 1e-9 > params_.stale_s;
 }
 
-msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& command, const Pose3& me) const {
+msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& command, const Pose3& me,
+                                              const std::optional<Eigen::Vector3d>& velocity) const {
   // Work in the map frame; "base_link" commands are in the yaw-aligned body frame.
   const bool body = command.header.frame_id.size() >= 9 && command.header.frame_id.compare(command.header.frame_id.size() - 9, 9, "base_link") == 0;
   const Eigen::Matrix3d yaw = yawOnly(me).linear();
@@ -45,8 +46,14 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
     for (const auto& r : team_->robots)
       if (r.robot == hold_->keep_clear_of) other = r.pose.translation();
     yaw_rate = 0;
-    if (!hold_point_) hold_point_ = p;
-    v = (params_.hold_gain_1_s * (*hold_point_ - p)).cwiseMax(-params_.back_off_speed_m_s).cwiseMin(params_.back_off_speed_m_s);
+    const Time now = bus_->now();
+    if (!hold_point_) {
+      hold_point_ = p;
+      hold_servo_ = control::PiServo{params_.hold_gain_1_s, params_.hold_gain_1_s * params_.hold_integral_1_s, params_.hold_speed_m_s, params_.hold_damping};
+      last_hold_step_ = now;
+    }
+    v = hold_servo_(*hold_point_ - p, toSeconds(now - last_hold_step_), velocity.value_or(Eigen::Vector3d::Zero()));
+    last_hold_step_ = now;
     if (other && (p - *other).norm() < params_.clear_distance_m) {
       Eigen::Vector3d away = p - *other;
       away.z() *= 0.5;  // mostly sideways: climbing or sinking is slow
@@ -67,8 +74,11 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
       } else if (pos > hi) {
         vel = std::min(vel, -params_.return_speed_m_s);
         changed = true;
-      } else if ((pos + vel * 1.0 < lo && vel < 0) || (pos + vel * 1.0 > hi && vel > 0)) {
-        vel = 0;  // a second from the edge: stop there
+      } else if (pos + vel * 1.0 < lo && vel < 0) {
+        vel = lo - pos;  // a second from the edge: slow to reach it in about a second (not 0:
+        changed = true;  // the tracker's corrections towards the edge must still get through,
+      } else if (pos + vel * 1.0 > hi && vel > 0) {
+        vel = hi - pos;  // or a gust carries it off, default seed 7's M600 into the AC unit)
         changed = true;
       }
     };

@@ -91,6 +91,23 @@ TEST_F(GuardTest, AHoldThatFindsItInAWindowStartsOnceItIsThrough) {
   EXPECT_GT(guard.filter(forward(), at({11.0, 5, 4})).linear.x(), 0.2);
 }
 
+TEST_F(GuardTest, WithoutNewsOfTheTeamItKeepsToItsBandAndStillCorrectsInsideIt) {
+  // No team state: the band [2, 5] holds. A second from its top, a climb slows to reach it in a
+  // second (a stop there left the tracker no way up while a gust pressed it down: default seed
+  // 7's M600 sank into the annex's AC unit); inside, commands pass; above, it comes back down.
+  SeparationGuard guard(bus, "m210_1", GroundBox{{0, 0}, {20, 20}}, {2.0, 5.0}, &grid);
+  ASSERT_TRUE(guard.teamStale());
+  msgs::VelocityCommand up;
+  up.header.frame_id = "map";
+  up.linear = Eigen::Vector3d(0, 0, 1.0);
+  EXPECT_NEAR(guard.filter(up, at({5, 5, 4.6})).linear.z(), 0.4, 1e-9);
+  up.linear.z() = 0.3;
+  EXPECT_NEAR(guard.filter(up, at({5, 5, 4.6})).linear.z(), 0.3, 1e-9);
+  EXPECT_NEAR(guard.filter(up, at({5, 5, 5.3})).linear.z(), -0.5, 1e-9);
+  // And the sector's edge alike.
+  EXPECT_NEAR(guard.filter(forward(), at({19.5, 5, 4})).linear.x(), 0.5, 1e-9);
+}
+
 TEST(BusPlatformIdleHold, AnAirborneUavNoTaskCommandsHoldsItsPlace) {
   comm::InProcessNetwork net{3};
   comm::Bus bus{net, "m210_1"};

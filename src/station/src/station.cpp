@@ -14,6 +14,7 @@ void StationParams::visit(ParamVisitor& v) {
   v.value("release_margin_m", release_margin_m, "a hold ends this far beyond the hold distance [m]", {.min = 0.0});
   v.value("hold_margin_m", hold_margin_m, "holding starts this far beyond the minimum separation [m]", {.min = 0.0});
   v.value("brake_release_margin_m", brake_release_margin_m, "a braked UAV moves on this far beyond the hold distance [m]", {.min = 0.0});
+  v.value("predict_s", predict_s, "separations are judged on the closest approach within this [s]", {.min = 0.0, .max = 10.0});
   v.value("brake_earlier_uav", brake_earlier_uav, "hover the earlier UAV of a held pair while they are within the hold distance");
   v.value("takeoff_clear_height_m", takeoff_clear_height_m, "height at which a UAV out of the zone frees it [m]", positive<double>());
   v.value("relay_hz", relay_hz, "team state relay rate [Hz]", positive<double>());
@@ -180,14 +181,26 @@ void Station::supervise() {
   // other one, held on its facade sweep). Released a little beyond the hold distance, it moves on
   // in steps while the later one keeps backing off.
   const double hold_at = params_.min_uav_separation_m + params_.hold_margin_m;
-  auto airborneApart = [&](const Tracked& a, const Tracked& b) -> std::optional<double> {
+  // The pair's separation now and its closest approach within predict_s, from the reported
+  // positions and velocities carried to now: released at the release distance, two UAVs whose
+  // ways crossed flew at each other again and were held too late (default seed 19, 1.7 m).
+  struct Apart {
+    double now_m, closest_m;
+  };
+  const Time now_t = bus_->now();
+  auto airborneApart = [&](const Tracked& a, const Tracked& b) -> std::optional<Apart> {
     if (!a.spec.uav || !b.spec.uav || !fresh(a.spec.name) || !fresh(b.spec.name)) return std::nullopt;
     const auto& sa = states_.at(a.spec.name);
     const auto& sb = states_.at(b.spec.name);
     if (!sa.airborne || !sb.airborne || inTakeoffZone(sa.pose.translation()) || inTakeoffZone(sb.pose.translation())) return std::nullopt;
-    const double d = (sa.pose.translation() - sb.pose.translation()).norm();
-    if (d < hold_at && structure_between_ && structure_between_(sa.pose.translation(), sb.pose.translation())) return std::nullopt;
-    return d;
+    auto carried = [&](const msgs::RobotState& s) { return Eigen::Vector3d(s.pose.translation() + s.velocity * std::max(0.0, toSeconds(now_t - s.header.stamp))); };
+    const Eigen::Vector3d pa = carried(sa), pb = carried(sb);
+    const Eigen::Vector3d dp = pa - pb, dv = sa.velocity - sb.velocity;
+    const double d = dp.norm();
+    const double t = dv.squaredNorm() > 1e-9 ? std::clamp(-dp.dot(dv) / dv.squaredNorm(), 0.0, params_.predict_s) : 0.0;
+    const double closest = (dp + dv * t).norm();
+    if (std::min(d, closest) < hold_at && structure_between_ && structure_between_(pa, pb)) return std::nullopt;
+    return Apart{d, closest};
   };
   std::vector<bool> was_ordered(robots_.size());
   for (std::size_t j = 0; j < robots_.size(); ++j) was_ordered[j] = robots_[j].held_for.has_value() || robots_[j].braked_for.has_value();
@@ -198,15 +211,15 @@ void Station::supervise() {
     double closest_d = 1e9;
     for (std::size_t i = 0; i < j; ++i) {
       const auto d = airborneApart(robots_[i], b);
-      if (d && *d < closest_d) {
-        closest_d = *d;
+      if (d && d->closest_m < closest_d) {
+        closest_d = d->closest_m;
         closest = robots_[i].spec.name;
       }
     }
     if (!b.held_for && closest && closest_d < hold_at) {
       b.held_for = closest;
       ++stats_.holds;
-      logger("station")->info("{}: held ({:.1f} m from {})", b.spec.name, closest_d, *closest);
+      logger("station")->info("{}: held ({:.1f} m from {} within {} s)", b.spec.name, closest_d, *closest, params_.predict_s);
     } else if (b.held_for && (!closest || closest_d > hold_at + params_.release_margin_m)) {
       b.held_for.reset();
     }
@@ -222,7 +235,7 @@ void Station::supervise() {
       if (robots_[j].held_for != a.spec.name) continue;
       const auto d = airborneApart(a, robots_[j]);
       const double release = a.braked_for == robots_[j].spec.name ? hold_at + params_.brake_release_margin_m : hold_at;
-      if (d && *d < release) by = robots_[j].spec.name;
+      if (d && d->closest_m < release) by = robots_[j].spec.name;
     }
     if (by && !a.braked_for) logger("station")->info("{}: braked (near {}, held for it)", a.spec.name, *by);
     a.braked_for = by;

@@ -166,6 +166,30 @@ TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseBrakesTheEarlierOneAndRel
   EXPECT_FALSE(a.holds.back().hold);
 }
 
+TEST_F(StationTest, TwoUavsClosingFastAreHeldBeforeTheyAreWithinTheHoldDistance) {
+  // 8 m apart, closing at 4 m/s: within 1.5 s they would be 2 m apart. Held now, on the closest
+  // approach, not once inside 5 m (stopping from 2 m/s each takes metres). Moving apart as fast
+  // at the same distance, they are not.
+  FakeRobot a(net, "m600", {10, 0, 5}), b(net, "m210_1", {18, 0, 5});
+  a.state.airborne = b.state.airborne = true;
+  a.state.velocity = Eigen::Vector3d(2, 0, 0);
+  b.state.velocity = Eigen::Vector3d(-2, 0, 0);
+  {
+    Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
+    station.start();
+    net.runFor(milliseconds(1000));
+    ASSERT_FALSE(b.holds.empty());
+    EXPECT_TRUE(b.holds.back().hold);
+  }
+  b.holds.clear();
+  a.state.velocity = Eigen::Vector3d(-2, 0, 0);
+  b.state.velocity = Eigen::Vector3d(2, 0, 0);
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
+  station.start();
+  net.runFor(milliseconds(1000));
+  EXPECT_TRUE(b.holds.empty());
+}
+
 TEST_F(StationTest, RelaysTheTeamAndTheFiresReported) {
   FakeRobot a(net, "m600", {10, 0, 5});
   comm::Bus listener(net, "m210_1");

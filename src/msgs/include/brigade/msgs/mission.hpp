@@ -39,6 +39,7 @@ struct RobotState {
   std::string robot;
   RobotKind kind = RobotKind::M210;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< localized, in "map"
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< "map" axes [m/s]
   bool airborne = false;
   double battery_fraction = 1.0;
   double water_litres = 0;

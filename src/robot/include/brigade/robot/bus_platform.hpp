@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "brigade/comm/bus.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/msgs/msgs.hpp"
 #include "brigade/robot/map_pose_history.hpp"
 #include "brigade/robot/separation_guard.hpp"
@@ -26,8 +27,12 @@ struct BusPlatformParams {
   /// the servos' damping, and a tenth of a second late) [s].
   double velocity_span_s = 0.2;
   double idle_hold_after_s = 1.0;  ///< UAVs: no command for this long, airborne and not landing: hold the place
-  double idle_hold_gain_1_s = 1.0;  ///< speed per metre off the held place [1/s]
-  double idle_hold_speed_m_s = 1.0;
+  /// The idle hold is a damped PI servo, as the guard's (a P pull of 1 1/s let gusts carry a
+  /// UAV off by metres).
+  double idle_hold_gain_1_s = 2.5;  ///< speed per metre off the held place [1/s]
+  double idle_hold_integral_1_s = 0.5;  ///< integral over proportional gain [1/s]
+  double idle_hold_damping = 1.0;   ///< speed taken off per m/s of drift
+  double idle_hold_speed_m_s = 1.5;
 };
 
 class BusPlatform final : public tasks::Platform {
@@ -60,6 +65,8 @@ class BusPlatform final : public tasks::Platform {
   Time last_command_{};
   bool landing_ = false;  ///< a Land was sent and the autopilot still reports airborne
   std::optional<Eigen::Vector3d> idle_at_;  ///< where the idle hold keeps the UAV
+  control::PiServo idle_servo_;
+  Time idle_step_;
   std::vector<comm::Subscription> subscriptions_;
 };
 

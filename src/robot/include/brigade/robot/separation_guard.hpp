@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "brigade/comm/bus.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/core/angles.hpp"
 #include "brigade/map/nav_grid.hpp"
 #include "brigade/msgs/msgs.hpp"
@@ -26,7 +27,13 @@ struct SeparationGuardParams {
   double clear_distance_m = 6.0;    ///< held and farther than this from it: hover
   double return_speed_m_s = 0.5;    ///< outside its sector or band: back in at this speed
   double back_off_check_m = 1.5;    ///< backs away only when the point this far along is free
-  double hold_gain_1_s = 1.0;       ///< while held and not backing away: speed per metre off the hold point
+  /// Held and not backing away, it holds the hold point with a damped PI servo (a P pull of
+  /// 1 1/s up to 0.8 m/s let a gust carry an M210 held by a window 0.7 m back into its frame,
+  /// default seed 11).
+  double hold_gain_1_s = 2.5;       ///< speed per metre off the hold point [1/s]
+  double hold_integral_1_s = 0.5;   ///< integral over proportional gain [1/s]
+  double hold_damping = 1.0;        ///< speed taken off per m/s of drift (when the velocity is known)
+  double hold_speed_m_s = 1.5;      ///< the hold's speed limit [m/s]
 };
 
 class SeparationGuard {
@@ -35,8 +42,10 @@ class SeparationGuard {
   /// backing away is safe; it must outlive the guard.
   SeparationGuard(comm::Bus& bus, std::string robot, GroundBox sector, std::vector<double> altitude_band,
                   const map::NavGrid* navigation = nullptr, SeparationGuardParams params = {});
-  /// The command the autopilot gets for `command` at pose `me` (map frame), in the same frame.
-  msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me) const;
+  /// The command the autopilot gets for `command` at pose `me` (map frame; `velocity` damps the
+  /// hold when known), in the same frame.
+  msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me,
+                               const std::optional<Eigen::Vector3d>& velocity = std::nullopt) const;
   bool held() const { return hold_ && hold_->hold; }
   bool teamStale() const;
   /// No inflated obstacle within back_off_check_m of `p` along `direction`.
@@ -52,6 +61,8 @@ class SeparationGuard {
   const map::NavGrid* navigation_;
   SeparationGuardParams params_;
   mutable std::optional<Eigen::Vector3d> hold_point_;  ///< where the current hold keeps it
+  mutable control::PiServo hold_servo_;
+  mutable Time last_hold_step_;
   std::optional<msgs::HoldCommand> hold_;
   std::optional<msgs::TeamState> team_;
   mutable std::uint64_t interventions_ = 0;

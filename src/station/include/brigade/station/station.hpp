@@ -57,6 +57,9 @@ struct StationParams {
   /// beyond it (the later one backs off slower than the earlier one flies).
   double brake_release_margin_m = 0.5;
   bool brake_earlier_uav = true;  ///< false: only the later UAV of a pair is held (as before)
+  /// Separations are judged on the closest approach within this, from the reported positions
+  /// and velocities carried to now (two UAVs closing at 4 m/s need about that to stop) [s].
+  double predict_s = 1.5;
   /// The take-off zone (x, y box); empty: no zone lock beyond one take-off at a time.
   Eigen::Vector2d takeoff_min = Eigen::Vector2d::Zero(), takeoff_max = Eigen::Vector2d::Zero();
   double takeoff_clear_height_m = 2.0;  ///< a UAV this high and out of the zone frees it
