@@ -37,8 +37,9 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
 
   // A hold that finds the UAV inside the inflation of structure (in a window) starts once it is
   // out: held there it waited beside the jamb in the gusts, and the pull back to where the hold
-  // found it took one back into the frame after it was out (default seed 7). A UAV a gust pushes
-  // into the inflation during a hold is still brought back.
+  // found it took one back into the frame after it was out (default seed 7). FlyThrough, told it
+  // is held, backs out the way it came meanwhile. A UAV a gust pushes into the inflation during a
+  // hold is still brought back.
   const auto& geo = navigation_ ? navigation_->geometry() : map::GridGeometry{};
   const bool in_inflation = navigation_ && geo.contains(geo.cellOf(p)) && navigation_->blocked(geo.cellOf(p));
   if (held() && !teamStale() && (hold_point_ || !in_inflation)) {

@@ -83,12 +83,11 @@ TEST_F(GuardTest, AHoldThatFindsItInAWindowStartsOnceItIsThrough) {
   // Inside the wall's inflation (flying out of a window, +x): the task's command goes on until
   // the UAV is clear of it, then the hold holds (and brings it back if a gust pushes it in).
   SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
-  holdFor("m210_2", {14.0, 5, 2});
+  holdFor("m210_2", {6.0, 5, 4});
   EXPECT_NEAR(guard.filter(forward(), at({10.6, 5, 4})).linear.x(), 1.0, 1e-9);
   EXPECT_NEAR(guard.filter(forward(), at({11.1, 5, 4})).linear.x(), 1.0, 1e-9);
-  const auto out = guard.filter(forward(), at({11.6, 5, 4})).linear;
-  EXPECT_LT(out.norm(), 1e-9);  // held where it came out (backing away: into the wall's inflation)
-  EXPECT_GT(guard.filter(forward(), at({11.0, 5, 4})).linear.x(), 0.2);
+  EXPECT_GT(guard.filter(forward(), at({11.6, 5, 4})).linear.x(), 0.5);  // out: backs away, +x
+  EXPECT_GT(guard.filter(forward(), at({11.0, 5, 4})).linear.x(), 0.2);  // pushed back in: back out
 }
 
 TEST_F(GuardTest, WithoutNewsOfTheTeamItKeepsToItsBandAndStillCorrectsInsideIt) {

@@ -216,10 +216,16 @@ void Station::supervise() {
         closest = robots_[i].spec.name;
       }
     }
-    if (!b.held_for && closest && closest_d < hold_at) {
+    if (closest && closest_d < hold_at) {
+      // Held, it keeps clear of the nearest: held for the M600, an M210 backed away from it
+      // towards the other M210 coming out of its window (default seed 18).
+      if (!b.held_for) {
+        ++stats_.holds;
+        logger("station")->info("{}: held ({:.1f} m from {} within {} s)", b.spec.name, closest_d, *closest, params_.predict_s);
+      } else if (*b.held_for != *closest) {
+        logger("station")->info("{}: held for {} now ({:.1f} m within {} s)", b.spec.name, *closest, closest_d, params_.predict_s);
+      }
       b.held_for = closest;
-      ++stats_.holds;
-      logger("station")->info("{}: held ({:.1f} m from {} within {} s)", b.spec.name, closest_d, *closest, params_.predict_s);
     } else if (b.held_for && (!closest || closest_d > hold_at + params_.release_margin_m)) {
       b.held_for.reset();
     }
@@ -232,7 +238,7 @@ void Station::supervise() {
     }
     std::optional<std::string> by;
     for (std::size_t j = i + 1; j < robots_.size() && !by; ++j) {
-      if (robots_[j].held_for != a.spec.name) continue;
+      if (!robots_[j].held_for) continue;  // held for any UAV: held for another, it may still be close to this one
       const auto d = airborneApart(a, robots_[j]);
       const double release = a.braked_for == robots_[j].spec.name ? hold_at + params_.brake_release_margin_m : hold_at;
       if (d && d->closest_m < release) by = robots_[j].spec.name;

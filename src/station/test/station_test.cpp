@@ -166,6 +166,27 @@ TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseBrakesTheEarlierOneAndRel
   EXPECT_FALSE(a.holds.back().hold);
 }
 
+TEST_F(StationTest, AHeldUavKeepsClearOfTheNearestAndEveryUavNearAHeldOneIsBraked) {
+  // m210_2 is held for the M600; then the M600 moves off and m210_1 comes within 3 m of it: it
+  // keeps clear of m210_1 now, and m210_1 (earlier in the order) hovers.
+  FakeRobot a(net, "m600", {10, 0, 5}), b(net, "m210_1", {30, 0, 5}), c(net, "m210_2", {14, 0, 5});
+  a.state.airborne = b.state.airborne = c.state.airborne = true;
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0), robot("m210_2", true, 0.0)}, params);
+  station.start();
+  net.runFor(milliseconds(2000));
+  ASSERT_FALSE(c.holds.empty());
+  EXPECT_EQ(c.holds.back().keep_clear_of, "m600");
+  a.state.pose.translation() = Eigen::Vector3d(-10, 0, 5);
+  b.state.pose.translation() = Eigen::Vector3d(17, 0, 5);
+  net.runFor(milliseconds(2000));
+  EXPECT_TRUE(c.holds.back().hold);
+  EXPECT_EQ(c.holds.back().keep_clear_of, "m210_1");
+  ASSERT_FALSE(b.holds.empty());
+  EXPECT_TRUE(b.holds.back().hold);
+  EXPECT_EQ(b.holds.back().keep_clear_of, "");
+  EXPECT_FALSE(a.holds.back().hold);
+}
+
 TEST_F(StationTest, TwoUavsClosingFastAreHeldBeforeTheyAreWithinTheHoldDistance) {
   // 8 m apart, closing at 4 m/s: within 1.5 s they would be 2 m apart. Held now, on the closest
   // approach, not once inside 5 m (stopping from 2 m/s each takes metres). Moving apart as fast

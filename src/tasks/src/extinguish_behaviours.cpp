@@ -212,9 +212,9 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   // The attack distance the approach left us at, held while the servo works across the wall.
   standoff_m_ = std::clamp((yawOnly(platform_.state().pose).inverse() * target_).x(), facade_.min_standoff_m,
                            std::max(facade_.min_standoff_m, facade_.max_standoff_m));
-  metric_servo_ = control::PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s};
-  standoff_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.standoff_max_speed_m_s};
-  confirm_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.position_max_speed_m_s};
+  metric_servo_ = control::PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s, facade_.damping};
+  standoff_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.standoff_max_speed_m_s, facade_.damping};
+  confirm_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.position_max_speed_m_s, facade_.damping};
   confirm_ref_.reset();
   pumped_s_ = 0;
   last_step_ = last_in_reach_ = last_command_ = now;
@@ -235,8 +235,13 @@ Eigen::Vector3d UavWaterBehaviour::indoorHold(const Pose3& level, double dt) {
 
 double UavWaterBehaviour::standoffHold(double dt) {
   // Gusts push the UAV towards the wall too: the body x servo keeps the attack distance.
-  const double ahead = (yawOnly(platform_.state().pose).inverse() * target_).x();
-  return standoff_servo_(Eigen::Vector3d(ahead - standoff_m_, 0, 0), dt).x();
+  const PlatformState s = platform_.state();
+  const double ahead = (yawOnly(s.pose).inverse() * target_).x();
+  return standoff_servo_(Eigen::Vector3d(ahead - standoff_m_, 0, 0), dt, bodyVelocity(s)).x();
+}
+
+Eigen::Vector3d UavWaterBehaviour::bodyVelocity(const PlatformState& s) {
+  return s.velocity ? Eigen::Vector3d(yawOnly(s.pose).linear().transpose() * *s.velocity) : Eigen::Vector3d::Zero();
 }
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
@@ -285,7 +290,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
         // servo holds it; the attack distance (body x) has its own hold.
         const Eigen::Vector3d feed = squareManoeuvre(t, facade_.confirm_speed_m_s, facade_.confirm_leg_s, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
         confirm_ref_ = confirm_ref_ ? Eigen::Vector3d(*confirm_ref_ + level.linear() * feed * dt) : level.translation();
-        const Eigen::Vector3d hold = confirm_servo_(level.linear().transpose() * (*confirm_ref_ - level.translation()), dt);
+        const Eigen::Vector3d hold = confirm_servo_(level.linear().transpose() * (*confirm_ref_ - level.translation()), dt, bodyVelocity(state) - feed);
         command(now, Eigen::Vector3d(standoffHold(dt), feed.y() + hold.y(), feed.z() + hold.z()), 0);
         if (t > 8 * facade_.confirm_leg_s) return result.message = "uav_facade_water: no fire seen during the square manoeuvre", TaskStep::Aborted;
       }
@@ -313,7 +318,7 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
       command(now, indoorHold(level, dt) + Eigen::Vector3d(0, 0, clampAbs(-indoor_.climb_gain_1_s * miss->z(), indoor_.max_climb_m_s)),
               clampAbs(-indoor_.yaw_gain_1_s * miss->y() / ahead, indoor_.max_yaw_rate_rad_s));
     } else {
-      const Eigen::Vector3d v = metric_servo_(-*miss, dt);
+      const Eigen::Vector3d v = metric_servo_(-*miss, dt, bodyVelocity(state));
       command(now, Eigen::Vector3d(standoffHold(dt), v.y(), v.z()), 0);
     }
     const bool on = fire && miss->norm() < (is_indoor_ ? indoor_.pump_tolerance_m : facade_.pump_tolerance_m);

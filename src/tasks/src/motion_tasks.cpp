@@ -264,7 +264,14 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
   // line_calm_s (a lull: gusts change over seconds), and then does not stop half-way (in a
   // window) because a gust came. Until then it holds the line's start.
   const bool calm = (on_line - p).norm() < params_.line_capture_m;
-  if (!line_committed_) {
+  // Held by the station on the way (the guard lets a UAV in a window go on): back out the way it
+  // came, to the line's start, and start over once released (default seed 11: an M210 held in
+  // the window for the M600 attacking a facade below it met the jamb).
+  if (s.held) {
+    line_committed_ = false;
+    line_calm_since_.reset();
+  }
+  if (!line_committed_ && !s.held) {
     if (!calm) line_calm_since_.reset();
     else if (!line_calm_since_) line_calm_since_ = now;
     line_committed_ = line_calm_since_ && toSeconds(now - *line_calm_since_) >= params_.line_calm_s;
@@ -272,8 +279,10 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
     if (line_committed_) line_servo_.integral -= axis * axis.dot(line_servo_.integral);
   }
   const Eigen::Vector3d velocity = s.velocity.value_or(Eigen::Vector3d::Zero());
-  const Eigen::Vector3d across = line_committed_ ? line_servo_(on_line - p, dt, velocity - axis * axis.dot(velocity))
-                                                 : line_servo_(from - p, dt, velocity);
+  Eigen::Vector3d across = line_committed_ ? line_servo_(on_line - p, dt, velocity - axis * axis.dot(velocity))
+                                           : line_servo_(from - p, dt, velocity);
+  // Back to the start no faster than along the line.
+  if (!line_committed_) across -= axis * std::max(0.0, std::abs(axis.dot(across)) - limit) * (axis.dot(across) > 0 ? 1.0 : -1.0);
   const double along = line_committed_ ? std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)}) : 0.0;
   msgs::VelocityCommand c = stopCommand(now);
   c.linear = along * axis + across;

@@ -252,6 +252,46 @@ TEST(GoToGoal, AStraightGoalFliesThroughAWindowThePlannerCannotUse) {
   EXPECT_NE(why.find("less than its clearance 0.80 m"), std::string::npos) << why;
 }
 
+TEST(GoToGoal, AStraightGoalHeldInTheWindowBacksOutTheWayItCameAndGoesOnOnceReleased) {
+  // The station holds the UAV half-way through (the guard lets a UAV in a window go on): it flies
+  // back to the line's start, no faster than the goal's speed, and holds there; released, it
+  // captures the line again and goes through.
+  const map::NavGrid prior = wallWithWindow(1.2);
+  planning::GlobalPlanner planner(prior, {});
+  FlyingRobot robot({9, 6, 3});
+  GoToGoalTask task(robot, planner);
+  GoToGoalGoal straight;
+  straight.waypoint = Eigen::Vector3d(15, 6, 3);
+  straight.straight_clearance_m = 0.8;
+  straight.max_speed_m_s = 0.5;
+  ASSERT_EQ(task.check(straight), "");
+  task.start(straight, Time{});
+  GoToGoalFeedback f;
+  GoToGoalResult r;
+  Time now;
+  TaskStep s = TaskStep::Running;
+  auto fly = [&](double seconds) {
+    for (int i = 0; i < static_cast<int>(seconds * 20) && s == TaskStep::Running; ++i) {
+      now += milliseconds(50);
+      s = task.step(now, f, r);
+      robot.advance(0.05, now);
+    }
+  };
+  while (robot.s.pose.translation().x() < 12.0 && s == TaskStep::Running) fly(0.05);
+  ASSERT_EQ(s, TaskStep::Running);
+  robot.s.held = true;
+  fly(1.0);
+  EXPECT_LE(robot.last.linear.norm(), 0.5 + 1e-9);
+  EXPECT_LT(robot.last.linear.x(), 0.0);  // on its way back
+  fly(10.0);
+  EXPECT_EQ(s, TaskStep::Running);
+  EXPECT_LT((robot.s.pose.translation() - Eigen::Vector3d(9, 6, 3)).norm(), 0.15);
+  robot.s.held = false;
+  fly(40.0);
+  ASSERT_EQ(s, TaskStep::Succeeded) << r.message;
+  EXPECT_LT((robot.s.pose.translation() - straight.waypoint).norm(), 0.4);
+}
+
 TEST(GoToGoal, AUgvTurnsInPlaceToTheGoalsHeading) {
   // SIAR's camera and hose face the way it points: an inspection point's heading is part of it.
   map::GridGeometry g;

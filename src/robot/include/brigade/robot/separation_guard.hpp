@@ -6,7 +6,7 @@
 // without the station. Held, it backs away only into free space of the prior map (a UAV held
 // behind a window backed into the wall) and otherwise holds where the hold found it: a zero
 // velocity lets a gust carry it off. A hold that finds it inside the prior map's inflation (in a
-// window) waits until it is through.
+// window) waits until it is out (FlyThrough backs out meanwhile).
 
 #include <optional>
 #include <string>

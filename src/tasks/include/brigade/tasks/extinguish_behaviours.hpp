@@ -169,7 +169,12 @@ struct UavServoParams {
   double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
   double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
   double autopilot_lag_s = 0.4;     ///< facade: the velocity loop's lag (the drops leave with the UAV's velocity)
+  /// Facade: the servos (in metres, the attack distance, the square's) take this off per m/s of
+  /// the UAV's measured velocity, as FlyThrough's line servo (undamped, the gain of 4 behind the
+  /// autopilot's lag swung the jet across the opening in gusts).
+  double damping = 1.0;
   void visit(ParamVisitor& v) {
+    v.value("damping", damping, "facade: servo speed taken off per m/s of the UAV's velocity", {.min = 0.0, .max = 10.0});
     v.value("autopilot_lag_s", autopilot_lag_s, "facade: first-order lag of the autopilot's velocity loop [s]", positive<double>());
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
     v.value("integral_1_s", integral_1_s, "facade: integral over proportional gain of the servo in metres [1/s]", {.min = 0.0, .max = 10.0});
@@ -356,6 +361,8 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   std::optional<Eigen::Vector3d> confirm_ref_;
   /// Body x speed that holds the attack distance (the servo steps once per call: call it once a step).
   double standoffHold(double dt);
+  /// The measured velocity in the yaw-aligned body frame (zero when unknown).
+  static Eigen::Vector3d bodyVelocity(const PlatformState& s);
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   control::PiServo metric_servo_;
   Time last_step_, last_in_reach_, last_command_;
