@@ -170,9 +170,10 @@ struct UavServoParams {
   double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
   double autopilot_lag_s = 0.4;     ///< facade: the velocity loop's lag (the drops leave with the UAV's velocity)
   /// Facade: the servos (in metres, the attack distance, the square's) take this off per m/s of
-  /// the UAV's measured velocity, as FlyThrough's line servo (undamped, the gain of 4 behind the
-  /// autopilot's lag swung the jet across the opening in gusts).
-  double damping = 1.0;
+  /// the UAV's measured velocity, as FlyThrough's line servo can. Off: at 0.5 and 1.0 the gusty
+  /// bench's facade put 0.29 and 0.27 L on (0.30 undamped; the gust on the drops is what misses),
+  /// and trial2's facades lost 0.5-0.8 points each at 1.0.
+  double damping = 0.0;
   void visit(ParamVisitor& v) {
     v.value("damping", damping, "facade: servo speed taken off per m/s of the UAV's velocity", {.min = 0.0, .max = 10.0});
     v.value("autopilot_lag_s", autopilot_lag_s, "facade: first-order lag of the autopilot's velocity loop [s]", positive<double>());
