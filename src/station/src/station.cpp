@@ -185,7 +185,7 @@ void Station::supervise() {
   // positions and velocities carried to now: released at the release distance, two UAVs whose
   // ways crossed flew at each other again and were held too late (default seed 19, 1.7 m).
   struct Apart {
-    double now_m, closest_m;
+    double closest_m;  ///< at t in [0, predict_s]; t = 0 is now
   };
   const Time now_t = bus_->now();
   auto airborneApart = [&](const Tracked& a, const Tracked& b) -> std::optional<Apart> {
@@ -196,11 +196,10 @@ void Station::supervise() {
     auto carried = [&](const msgs::RobotState& s) { return Eigen::Vector3d(s.pose.translation() + s.velocity * std::max(0.0, toSeconds(now_t - s.header.stamp))); };
     const Eigen::Vector3d pa = carried(sa), pb = carried(sb);
     const Eigen::Vector3d dp = pa - pb, dv = sa.velocity - sb.velocity;
-    const double d = dp.norm();
     const double t = dv.squaredNorm() > 1e-9 ? std::clamp(-dp.dot(dv) / dv.squaredNorm(), 0.0, params_.predict_s) : 0.0;
     const double closest = (dp + dv * t).norm();
-    if (std::min(d, closest) < hold_at && structure_between_ && structure_between_(pa, pb)) return std::nullopt;
-    return Apart{d, closest};
+    if (closest < hold_at && structure_between_ && structure_between_(pa, pb)) return std::nullopt;
+    return Apart{closest};
   };
   std::vector<bool> was_ordered(robots_.size());
   for (std::size_t j = 0; j < robots_.size(); ++j) was_ordered[j] = robots_[j].held_for.has_value() || robots_[j].braked_for.has_value();
@@ -243,7 +242,7 @@ void Station::supervise() {
       const double release = a.braked_for == robots_[j].spec.name ? hold_at + params_.brake_release_margin_m : hold_at;
       if (d && d->closest_m < release) by = robots_[j].spec.name;
     }
-    if (by && !a.braked_for) logger("station")->info("{}: braked (near {}, held for it)", a.spec.name, *by);
+    if (by && !a.braked_for) logger("station")->info("{}: braked (near {}, which is held)", a.spec.name, *by);
     a.braked_for = by;
   }
   for (std::size_t j = 0; j < robots_.size(); ++j) {
