@@ -84,13 +84,11 @@ bool FireTracker::visiblePast(const Eigen::Vector3d& camera, const Eigen::Vector
   // one and a half cells more: the map closes an opening by a cell along its frame (default seed
   // 8: a window's jamb and lintel cells took the rays 0.15 m inside the real frame). One clear
   // ray to within half a metre of the fire is a way to see it.
-  const Eigen::Vector3d d = (fire - camera).normalized();
-  const Eigen::Vector3d any = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d u = d.cross(any).normalized(), w = d.cross(u);
+  const Eigen::Matrix<double, 3, 2> across = acrossRay((fire - camera).normalized());
   const double rim = 0.3 + 1.5 * map_->geometry().resolution;
   for (int k = -1; k < 8; ++k) {
     const double a = k * std::numbers::pi / 4;
-    const Eigen::Vector3d offset = k < 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rim * (std::cos(a) * u + std::sin(a) * w));
+    const Eigen::Vector3d offset = k < 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rim * (std::cos(a) * across.col(0) + std::sin(a) * across.col(1)));
     const Eigen::Vector3d to = fire + offset - camera;
     const double length = to.norm() - 0.5;
     if (length <= 0 || !castRay(*map_, camera, to / to.norm(), length)) return true;
@@ -143,11 +141,7 @@ void FireTracker::update(const std::vector<FireMeasurement>& measurements, Time 
     const Eigen::Vector3d ray = m.position - m.camera_position;
     const double r = ray.norm();
     if (!(r > 1e-6)) continue;
-    const Eigen::Vector3d d = ray / r;
-    const Eigen::Vector3d any = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-    Eigen::Matrix<double, 3, 2> across;
-    across.col(0) = d.cross(any).normalized();
-    across.col(1) = d.cross(across.col(0));
+    const Eigen::Matrix<double, 3, 2> across = acrossRay(ray / r);
     double best = params_.bearing_gate_chi2;
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       const auto& tr = tracks_[i];

@@ -139,15 +139,22 @@ const char* toString(RangeSource s) {
   return "none";
 }
 
+Eigen::Matrix<double, 3, 2> acrossRay(const Eigen::Vector3d& ray) {
+  const Eigen::Vector3d any = std::abs(ray.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  Eigen::Matrix<double, 3, 2> across;
+  across.col(0) = ray.cross(any).normalized();
+  across.col(1) = ray.cross(across.col(0));
+  return across;
+}
+
 Eigen::Matrix3d measurementCovariance(const Eigen::Vector3d& ray, double range_m, double range_sigma_m,
                                       double angle_sigma_rad, const Viewpoint& view) {
   // An orthonormal basis with the ray first; across the ray the error is range times the angle
   // (pixel noise and attitude), along it the range source's own.
   const Eigen::Vector3d e0 = ray.normalized();
-  const Eigen::Vector3d any = std::abs(e0.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d e1 = e0.cross(any).normalized();
-  const Eigen::Vector3d e2 = e0.cross(e1);
+  const Eigen::Matrix<double, 3, 2> across = acrossRay(e0);
   const double cross = range_m * angle_sigma_rad;
+  const Eigen::Vector3d e1 = across.col(0), e2 = across.col(1);
   Eigen::Matrix3d cov = range_sigma_m * range_sigma_m * e0 * e0.transpose() + cross * cross * (e1 * e1.transpose() + e2 * e2.transpose());
   return cov + view.position_covariance;
 }

@@ -11,13 +11,17 @@ SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox se
   subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) { team_ = t; }));
 }
 
+bool SeparationGuard::blockedAt(const Eigen::Vector3d& p) const {
+  if (!navigation_) return false;
+  const Eigen::Vector3i c = navigation_->geometry().cellOf(p);
+  return navigation_->geometry().contains(c) && navigation_->blocked(c);
+}
+
 bool SeparationGuard::freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const {
   if (!navigation_) return true;
-  const auto& g = navigation_->geometry();
-  for (double d = 0.5 * g.resolution; d <= params_.back_off_check_m; d += 0.5 * g.resolution) {
-    const Eigen::Vector3i c = g.cellOf(p + d * direction);
-    if (g.contains(c) && navigation_->blocked(c)) return false;
-  }
+  const double step = 0.5 * navigation_->geometry().resolution;
+  for (double d = step; d <= params_.back_off_check_m; d += step)
+    if (blockedAt(p + d * direction)) return false;
   return true;
 }
 
@@ -40,9 +44,7 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
   // found it took one back into the frame after it was out (default seed 7). FlyThrough, told it
   // is held, backs out the way it came meanwhile. A UAV a gust pushes into the inflation during a
   // hold is still brought back.
-  const auto& geo = navigation_ ? navigation_->geometry() : map::GridGeometry{};
-  const bool in_inflation = navigation_ && geo.contains(geo.cellOf(p)) && navigation_->blocked(geo.cellOf(p));
-  if (held() && !teamStale() && (hold_point_ || !in_inflation)) {
+  if (held() && !teamStale() && (hold_point_ || !blockedAt(p))) {
     std::optional<Eigen::Vector3d> other;
     for (const auto& r : team_->robots)
       if (r.robot == hold_->keep_clear_of) other = r.pose.translation();

@@ -282,7 +282,10 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
   Eigen::Vector3d across = line_committed_ ? line_servo_(on_line - p, dt, velocity - axis * axis.dot(velocity))
                                            : line_servo_(from - p, dt, velocity);
   // Back to the start no faster than along the line.
-  if (!line_committed_) across -= axis * std::max(0.0, std::abs(axis.dot(across)) - limit) * (axis.dot(across) > 0 ? 1.0 : -1.0);
+  if (!line_committed_) {
+    const double along_servo = axis.dot(across);
+    across += axis * (std::clamp(along_servo, -limit, limit) - along_servo);
+  }
   const double along = line_committed_ ? std::min({limit, tp.gain_1_s * remaining, std::sqrt(2.0 * tp.max_acceleration_m_s2 * remaining)}) : 0.0;
   msgs::VelocityCommand c = stopCommand(now);
   c.linear = along * axis + across;

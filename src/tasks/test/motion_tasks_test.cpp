@@ -210,6 +210,15 @@ map::NavGrid wallWithWindow(double inflation_m) {
   return airspaceWithWall(inflation_m, [](int y, int z) { return !(y >= 25 && y < 35 && z >= 10 && z < 20); });
 }
 
+/// The straight goal through wallWithWindow's window from (9, 6, 3), slowly.
+GoToGoalGoal straightThroughWindow() {
+  GoToGoalGoal g;
+  g.waypoint = Eigen::Vector3d(15, 6, 3);
+  g.straight_clearance_m = 0.8;
+  g.max_speed_m_s = 0.5;
+  return g;
+}
+
 TEST(GoToGoal, AStraightGoalFliesThroughAWindowThePlannerCannotUse) {
   // The field's 1.2 m inflation closes a 2 m window: no plan goes through. A straight goal flies
   // the line when it keeps its clearance, holding it against a steady push across it.
@@ -220,9 +229,7 @@ TEST(GoToGoal, AStraightGoalFliesThroughAWindowThePlannerCannotUse) {
   GoToGoalGoal planned;
   planned.waypoint = Eigen::Vector3d(15, 6, 3);
   EXPECT_NE(task.check(planned), "");
-  GoToGoalGoal straight = planned;
-  straight.straight_clearance_m = 0.8;
-  straight.max_speed_m_s = 0.5;
+  GoToGoalGoal straight = straightThroughWindow();
   straight.yaw = 0.0;
   straight.hold_yaw = true;
   ASSERT_EQ(task.check(straight), "");
@@ -260,10 +267,7 @@ TEST(GoToGoal, AStraightGoalHeldInTheWindowBacksOutTheWayItCameAndGoesOnOnceRele
   planning::GlobalPlanner planner(prior, {});
   FlyingRobot robot({9, 6, 3});
   GoToGoalTask task(robot, planner);
-  GoToGoalGoal straight;
-  straight.waypoint = Eigen::Vector3d(15, 6, 3);
-  straight.straight_clearance_m = 0.8;
-  straight.max_speed_m_s = 0.5;
+  const GoToGoalGoal straight = straightThroughWindow();
   ASSERT_EQ(task.check(straight), "");
   task.start(straight, Time{});
   GoToGoalFeedback f;

@@ -134,6 +134,9 @@ struct RangeInputs {
 FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const CameraModel& camera,
                             const Viewpoint& view, const RangeInputs& inputs, const RangeParams& params = {});
 
+/// Two unit vectors across the unit `ray`, making a right-handed basis with it.
+Eigen::Matrix<double, 3, 2> acrossRay(const Eigen::Vector3d& ray);
+
 /// The covariance of a point seen at `range_m` along the map-frame unit `ray`.
 Eigen::Matrix3d measurementCovariance(const Eigen::Vector3d& ray, double range_m, double range_sigma_m,
                                       double angle_sigma_rad, const Viewpoint& view);

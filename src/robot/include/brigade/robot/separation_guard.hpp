@@ -48,6 +48,8 @@ class SeparationGuard {
                                const std::optional<Eigen::Vector3d>& velocity = std::nullopt) const;
   bool held() const { return hold_ && hold_->hold; }
   bool teamStale() const;
+  /// `p` is in an inflated obstacle cell of the navigation grid (false without one).
+  bool blockedAt(const Eigen::Vector3d& p) const;
   /// No inflated obstacle within back_off_check_m of `p` along `direction`.
   bool freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const;
   /// Commands changed so far (held or kept in the sector).
