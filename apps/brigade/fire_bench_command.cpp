@@ -206,7 +206,7 @@ AttackResult runAttack(const std::filesystem::path& file, std::uint64_t seed, co
   tasks::UgvWaterParams ugv_params;
   if (!spec.calibrate) ugv_params.calibration_shots = 0;
   tasks::UgvWaterBehaviour ugv(perception, extinguisher, ugv_params);
-  tasks::UavWaterBehaviour facade(platform, perception, extinguisher, tasks::UavServoParams{});
+  tasks::UavWaterBehaviour facade(platform, perception, extinguisher, onboard.facade_attack);
   tasks::UavWaterBehaviour indoor(platform, perception, extinguisher, tasks::UavIndoorParams{});
   tasks::UavBlanketBehaviour blanket(platform, perception, extinguisher);
   tasks::FireExtinguishTask extinguish;

@@ -50,3 +50,9 @@ fire:
   blanket:
     gripper_offset: [-0.3, 0.0, -0.4]
     wind_drift_s: 0.2
+# The facade water attack (tasks::UavServoParams). The M600's body is 0.85 m in radius, 0.25 m
+# more than the M210's: it keeps the missions' 2.5 m attack distance (at 2.0 m, as the M210
+# attacks, the default trial's M600 attacks held M210s leaving the tower's windows beside it,
+# seeds 11, 12 and 19).
+facade_attack:
+  attack_distance_m: 2.5

@@ -46,6 +46,7 @@ void OnboardConfig::visit(ParamVisitor& v) {
   v.group("localization_compute", localization_compute, "onboard time of one filter update");
   v.group("navigation", navigation, "planning grid, planner, trackers");
   v.group("fire", fire, "thermal cameras, pan & tilt unit, nozzle and jet model, fire perception");
+  v.group("facade_attack", facade_attack, "UAVs: the facade water attack (servos, attack distance, gust estimate)");
 }
 
 OnboardConfig loadOnboardConfig(const std::filesystem::path& file) { return loadParams<OnboardConfig>(file); }

@@ -96,7 +96,7 @@ struct OnboardStack::Tasks {
       behaviours.push_back(std::make_unique<tasks::UgvWaterBehaviour>(perception, ext));
       extinguish.add(tasks::ExtinguishVariant::UgvWater, *behaviours.back());
     } else {
-      behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, tasks::UavServoParams{}));
+      behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, c.facade_attack));
       extinguish.add(tasks::ExtinguishVariant::UavFacadeWater, *behaviours.back());
       behaviours.push_back(std::make_unique<tasks::UavWaterBehaviour>(platform, perception, ext, tasks::UavIndoorParams{}));
       extinguish.add(tasks::ExtinguishVariant::UavIndoorWater, *behaviours.back());
@@ -138,6 +138,12 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
   platform_ = std::make_unique<BusPlatform>(bus, name_, uav);
   if (uav) {
     guard_ = std::make_unique<SeparationGuard>(bus, name_, me.sector, me.altitude_band, map.navigation);
+    std::vector<std::string> earlier;  // the station holds the later of two UAVs: so does the guard without it
+    for (const TeamRobot* r : team.launchSequence()) {
+      if (r->name == me.name) break;
+      earlier.push_back(r->name);
+    }
+    guard_->watchPeers(earlier);
     platform_->setGuard(guard_.get());
   }
   extinguisher_ = std::make_unique<BusExtinguisher>(bus, name_);

@@ -11,10 +11,52 @@ SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox se
   subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) { team_ = t; }));
 }
 
+void SeparationGuard::watchPeers(const std::vector<std::string>& earlier) {
+  for (const auto& name : earlier)
+    subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { peers_[r.robot] = r; }));
+}
+
+std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
+  const Time now = bus_->now();
+  const double limit = peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m;
+  std::optional<Eigen::Vector3d> nearest;
+  double best = limit;
+  for (const auto& [name, r] : peers_) {
+    const double age = toSeconds(now - r.header.stamp);
+    if (!r.airborne || age > params_.stale_s) continue;
+    // Carried to now, then the closest approach within peer_predict_s.
+    const Eigen::Vector3d rel = r.pose.translation() + r.velocity * age - p;
+    const Eigen::Vector3d closing = r.velocity - velocity.value_or(Eigen::Vector3d::Zero());
+    const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, params_.peer_predict_s) : 0.0;
+    const double d = std::min(rel.norm(), (rel + closing * t).norm());
+    if (d < best) best = d, nearest = p + rel;
+  }
+  return nearest;
+}
+
+std::optional<Eigen::Vector3d> SeparationGuard::nearestPeer(const Eigen::Vector3d& p) const {
+  const Time now = bus_->now();
+  std::optional<Eigen::Vector3d> nearest;
+  for (const auto& [name, r] : peers_) {
+    const double age = toSeconds(now - r.header.stamp);
+    if (!r.airborne || age > params_.stale_s) continue;
+    const Eigen::Vector3d at = r.pose.translation() + r.velocity * age;
+    if (!nearest || (at - p).norm() < (*nearest - p).norm()) nearest = at;
+  }
+  return nearest;
+}
+
 bool SeparationGuard::blockedAt(const Eigen::Vector3d& p) const {
   if (!navigation_) return false;
   const Eigen::Vector3i c = navigation_->geometry().cellOf(p);
   return navigation_->geometry().contains(c) && navigation_->blocked(c);
+}
+
+bool SeparationGuard::besideStructure(const Eigen::Vector3d& p) const {
+  if (!navigation_) return false;
+  const Eigen::Vector3i c = navigation_->geometry().cellOf(p);
+  if (!navigation_->geometry().contains(c)) return false;
+  return navigation_->blocked(c) || navigation_->clearance(c) < navigation_->params().inflation_m + params_.hold_margin_m;
 }
 
 bool SeparationGuard::freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const {
@@ -23,6 +65,10 @@ bool SeparationGuard::freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d&
   for (double d = step; d <= params_.back_off_check_m; d += step)
     if (blockedAt(p + d * direction)) return false;
   return true;
+}
+
+bool SeparationGuard::teamLate() const {
+  return !team_ || (bus_->now() - team_->header.stamp).count() * 1e-9 > params_.peer_after_s;
 }
 
 bool SeparationGuard::teamStale() const {
@@ -39,15 +85,28 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
   const Eigen::Vector3d p = me.translation();
   bool changed = false;
 
-  // A hold that finds the UAV inside the inflation of structure (in a window) starts once it is
-  // out: held there it waited beside the jamb in the gusts, and the pull back to where the hold
-  // found it took one back into the frame after it was out (default seed 7). FlyThrough, told it
-  // is held, backs out the way it came meanwhile. A UAV a gust pushes into the inflation during a
-  // hold is still brought back.
-  if (held() && !teamStale() && (hold_point_ || !blockedAt(p))) {
-    std::optional<Eigen::Vector3d> other;
+  // A hold that finds the UAV inside the inflation of structure (in a window) or just beside it
+  // starts once it is clear of it (SeparationGuardParams::hold_margin_m): held there it waited
+  // beside the jamb in the gusts, and the pull back to where the hold found it took one back into
+  // the frame after it was out (default seed 7). FlyThrough, told it is held, backs out the way it
+  // came meanwhile. A UAV a gust pushes into the inflation during a hold is still brought back.
+  std::optional<Eigen::Vector3d> other;
+  bool hold_now = false;
+  if (held() && !teamStale()) {
+    hold_now = true;
     for (const auto& r : team_->robots)
       if (r.robot == hold_->keep_clear_of) other = r.pose.translation();
+    // The station's word is late: keep clear of the nearest earlier UAV as it reports itself (the
+    // team state's positions of it are up to stale_s old; backing away from one, default seed 20's
+    // held M210 flew 4 m towards the M600 below it).
+    if (teamLate())
+      if (const auto nearest = nearestPeer(p)) other = nearest;
+  } else if (teamLate()) {
+    other = peerTooClose(p, velocity);
+    hold_now = other.has_value();
+  }
+  peer_hold_ = hold_now && teamLate();
+  if (hold_now && (hold_point_ || !besideStructure(p))) {
     yaw_rate = 0;
     const Time now = bus_->now();
     if (!hold_point_) {

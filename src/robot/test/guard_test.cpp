@@ -66,27 +66,29 @@ TEST_F(GuardTest, HeldItBacksAwayIntoFreeSpace) {
 }
 
 TEST_F(GuardTest, HeldWithAWallBehindItHoldsItsPlaceInstead) {
-  // The other UAV is on the open side: backing away means flying into the wall 1.2 m behind.
+  // The other UAV is on the open side: backing away means flying into the wall 1.7 m behind.
   SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
   holdFor("m210_2", {6.5, 5, 4});
-  const auto first = guard.filter(forward(), at({8.8, 5, 4})).linear;
+  const auto first = guard.filter(forward(), at({8.3, 5, 4})).linear;
   EXPECT_LT(first.norm(), 1e-9);  // at the hold point: no velocity, neither away nor forward
   // Pushed 0.3 m towards the wall by a gust, it comes back to where the hold found it.
-  const auto pushed = guard.filter(forward(), at({9.1, 5, 4})).linear;
+  const auto pushed = guard.filter(forward(), at({8.6, 5, 4})).linear;
   EXPECT_LT(pushed.x(), -0.2);
   // Without the map it backs away as before (the only choice it knows).
   SeparationGuard blind(bus, "m210_1", {}, {});
-  EXPECT_GT(blind.filter(forward(), at({8.8, 5, 4})).linear.x(), 0.5);
+  EXPECT_GT(blind.filter(forward(), at({8.3, 5, 4})).linear.x(), 0.5);
 }
 
 TEST_F(GuardTest, AHoldThatFindsItInAWindowStartsOnceItIsThrough) {
-  // Inside the wall's inflation (flying out of a window, +x): the task's command goes on until
-  // the UAV is clear of it, then the hold holds (and brings it back if a gust pushes it in).
+  // Inside the wall's inflation (flying out of a window, +x) or within 0.6 m of it: the task's
+  // command goes on until the UAV is clear of both, then the hold holds (and brings it back if a
+  // gust pushes it in).
   SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
   holdFor("m210_2", {6.0, 5, 4});
   EXPECT_NEAR(guard.filter(forward(), at({10.6, 5, 4})).linear.x(), 1.0, 1e-9);
   EXPECT_NEAR(guard.filter(forward(), at({11.1, 5, 4})).linear.x(), 1.0, 1e-9);
-  EXPECT_GT(guard.filter(forward(), at({11.6, 5, 4})).linear.x(), 0.5);  // out: backs away, +x
+  EXPECT_NEAR(guard.filter(forward(), at({11.5, 5, 4})).linear.x(), 1.0, 1e-9);  // 1.4 m off the wall's cells
+  EXPECT_GT(guard.filter(forward(), at({11.8, 5, 4})).linear.x(), 0.5);  // clear: backs away, +x
   EXPECT_GT(guard.filter(forward(), at({11.0, 5, 4})).linear.x(), 0.2);  // pushed back in: back out
 }
 
@@ -105,6 +107,34 @@ TEST_F(GuardTest, WithoutNewsOfTheTeamItKeepsToItsBandAndStillCorrectsInsideIt) 
   EXPECT_NEAR(guard.filter(up, at({5, 5, 5.3})).linear.z(), -0.5, 1e-9);
   // And the sector's edge alike.
   EXPECT_NEAR(guard.filter(forward(), at({19.5, 5, 4})).linear.x(), 0.5, 1e-9);
+}
+
+TEST_F(GuardTest, WithTheStationLateItYieldsToAnEarlierUavItHearsDirectly) {
+  // The station's last word is 2 s old: the UAV launched before this one, reporting itself 3 m
+  // ahead, is backed away from as the station would have had it; 10 m off, commands pass.
+  SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
+  guard.watchPeers({"m600"});
+  msgs::TeamState t;
+  t.header.stamp = net.now();
+  bus.publish("team/state", t);
+  net.runFor(milliseconds(2000));
+  ASSERT_TRUE(guard.teamLate());
+  ASSERT_FALSE(guard.teamStale());
+  auto report = [&](const Eigen::Vector3d& at) {
+    msgs::RobotState r;
+    r.header.stamp = net.now();
+    r.robot = "m600";
+    r.airborne = true;
+    r.pose.translation() = at;
+    bus.publish("m600/state", r);
+    net.runFor(milliseconds(10));
+  };
+  report({6.0, 5, 4});
+  EXPECT_LT(guard.filter(forward(), at({3.0, 5, 4})).linear.x(), -0.5);
+  SeparationGuard other(bus, "m210_1", {}, {}, &grid);
+  other.watchPeers({"m600"});
+  report({13.0, 5, 4});
+  EXPECT_NEAR(other.filter(forward(), at({3.0, 5, 4})).linear.x(), 1.0, 1e-9);
 }
 
 TEST(BusPlatformIdleHold, AnAirborneUavNoTaskCommandsHoldsItsPlace) {

@@ -209,8 +209,9 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   water_start_ = ext_.waterLitres();
   target_ = goal.fire_position;
   ext_.pump(false);
-  // The attack distance the approach left us at, held while the servo works across the wall.
-  standoff_m_ = std::clamp((yawOnly(platform_.state().pose).inverse() * target_).x(), facade_.min_standoff_m,
+  // The attack distance, held while the servo works across the wall.
+  const double ahead = (yawOnly(platform_.state().pose).inverse() * target_).x();
+  standoff_m_ = std::clamp(std::max(facade_.attack_distance_m, ahead - facade_.max_closing_m), facade_.min_standoff_m,
                            std::max(facade_.min_standoff_m, facade_.max_standoff_m));
   metric_servo_ = control::PiServo{facade_.position_gain_1_s, facade_.position_gain_1_s * facade_.integral_1_s, facade_.position_max_speed_m_s, facade_.damping};
   standoff_servo_ = control::PiServo{facade_.standoff_gain_1_s, facade_.standoff_gain_1_s * facade_.standoff_integral_1_s, facade_.standoff_max_speed_m_s, facade_.damping};
@@ -220,6 +221,8 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   last_step_ = last_in_reach_ = last_command_ = now;
   commanded_.setZero();
   velocity_estimate_.setZero();
+  gust_ = control::GustEstimator(facade_.gust);
+  gust_pose_stamp_ = platform_.state().stamp;
   seen_from_.reset();
   indoor_hold_at_ = platform_.state().pose.translation();
   indoor_hold_ = control::PiServo{indoor_.hold_gain_1_s, indoor_.hold_gain_1_s * indoor_.hold_integral_1_s, indoor_.hold_speed_m_s};
@@ -270,6 +273,11 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
+  // The gust estimate follows every new pose, from the attack's start.
+  if (!is_indoor_ && facade_.estimate_gust && state.stamp > gust_pose_stamp_) {
+    gust_.update(toSeconds(state.stamp - gust_pose_stamp_), level.linear() * velocity_estimate_, state.pose.translation());
+    gust_pose_stamp_ = state.stamp;
+  }
   const int lock_frames = is_indoor_ ? indoor_.lock_frames : facade_.lock_frames;
   const char* name = is_indoor_ ? "uav_indoor_water" : "uav_facade_water";
   if (phase_ == Phase::Confirm) {
@@ -309,7 +317,8 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   // under the tolerance and the fire in view. Facade: across and up in body y and z, the attack
   // distance held in x. Indoors (the drops fly sheltered under the slab): yaw across, climb in
   // height.
-  const JetFlightConditions flight{is_indoor_ ? std::nullopt : state.wind, velocity_estimate_};
+  JetFlightConditions flight{is_indoor_ ? std::nullopt : state.wind, velocity_estimate_};
+  if (!is_indoor_ && facade_.estimate_gust) flight.wind = flight.wind.value_or(Eigen::Vector3d::Zero()) + gust_.gust();
   if (const auto miss = view_.jetMiss("front", target_, flight)) {
     if (fire) last_seen_ = now;
     last_in_reach_ = now;

@@ -416,6 +416,9 @@ TEST(Extinguish, FacadeJetIsModelledInTheStationsWindWithTheUavsOwnVelocity) {
   w.wind = Eigen::Vector3d(2.0, 1.0, 0.0);
   UavServoParams p;
   p.eject_s = 5;
+  // This world flies the commands without the autopilot's lag, which the gust estimate would read
+  // as a gust (control_test's GustEstimator.* checks the estimate): the station's wind only here.
+  p.estimate_gust = false;
   UavWaterBehaviour b(w, w, w, p);
   FireExtinguishResult r;
   run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 10, r, [] {});
@@ -430,12 +433,28 @@ TEST(Extinguish, FacadeJetIsModelledInTheStationsWindWithTheUavsOwnVelocity) {
   EXPECT_LT(fastest, p.position_max_speed_m_s);  // never more than it commanded
 }
 
+TEST(Extinguish, FacadeAttackClosesToItsAttackDistanceByAtMostHalfAMetre) {
+  // Left 2.5 m off by the approach it attacks from 2.0 m; left 3.4 m off (facing the wall
+  // obliquely, body x is not the wall's normal) it closes only to 2.9 m.
+  for (const auto& [start, held] : {std::pair{2.5, 2.0}, std::pair{3.4, 2.9}}) {
+    World w;
+    w.fire_at = Eigen::Vector3d(start, 0.0, 3.0);
+    w.position = Eigen::Vector3d(0, 0, 3.0);
+    UavServoParams p;
+    UavWaterBehaviour b(w, w, w, p);
+    FireExtinguishResult r;
+    run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 8, r);
+    EXPECT_NEAR(w.fire_at.x() - w.position.x(), held, 0.05) << "from " << start << " m";
+  }
+}
+
 TEST(Extinguish, PumpStopsWhenTheFireLeavesTheZoneAndResumesWhenBack) {
   World w;
   w.fire_at = Eigen::Vector3d(2.5, 0.0, 3.0);
   w.position = Eigen::Vector3d(0, 0, 3.0);
   UavServoParams p;
   p.eject_s = 30;
+  p.attack_distance_m = 2.5;  // where this world's UAV starts: a 0.6 m jump stays in its image
   UavWaterBehaviour b(w, w, w, p);
   FireExtinguishResult r;
   int step = 0, pumped_before = 0, pumped_while_out = 0, pumped_after = 0;

@@ -18,6 +18,7 @@
 #include "brigade/planning/global_planner.hpp"
 #include "brigade/robot/jet_model.hpp"
 #include "brigade/robot/mounting.hpp"
+#include "brigade/tasks/extinguish_behaviours.hpp"
 #include "brigade/tasks/motion_tasks.hpp"
 
 namespace brigade::robot {
@@ -57,6 +58,7 @@ struct OnboardConfig {
   comm::ComputeLatency localization_compute{.mean_ms = 8.0, .jitter_ms = 2.0, .min_ms = 3.0};
   NavigationParams navigation;
   FireOnboardConfig fire;  ///< thermal cameras, pan & tilt unit, nozzle and jet model, perception
+  tasks::UavServoParams facade_attack;  ///< UAVs: the facade water attack's servos and attack distance
   void visit(ParamVisitor& v);
 };
 

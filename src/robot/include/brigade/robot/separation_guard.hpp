@@ -8,6 +8,7 @@
 // velocity lets a gust carry it off. A hold that finds it inside the prior map's inflation (in a
 // window) waits until it is out (FlyThrough backs out meanwhile).
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,21 @@ struct SeparationGuardParams {
   double hold_integral_1_s = 0.5;   ///< integral over proportional gain [1/s]
   double hold_damping = 1.0;        ///< speed taken off per m/s of drift (when the velocity is known)
   double hold_speed_m_s = 1.5;      ///< the hold's speed limit [m/s]
+  /// A hold starts once the UAV is this far beyond the map's inflation (from obstacle cell
+  /// centres) as well as out of it: held 1.0 m off the tower's south wall just out of its window,
+  /// an M210 sat there 80 s in the gusts and met the wall (default seeds 11 and 12) [m].
+  double hold_margin_m = 0.6;
+  /// Without the team's news (the station silent) a UAV still hears the UAVs launched before it
+  /// (watchPeers) and yields to them as the station would have: held while one is, or within
+  /// peer_predict_s would be, nearer than this, until it is peer_release_distance_m off. The bands
+  /// alone let default seed 20's M600 (at 4.8 m, band [2, 5]) and floor-1 M210 (7.0 m, band
+  /// [5.5, 9]) come within 2.2 m in the station's outage.
+  double peer_hold_distance_m = 5.0;
+  double peer_release_distance_m = 6.5;
+  double peer_predict_s = 1.5;
+  /// The peers are heard from once the team state is this old (the station relays at 2 Hz): in
+  /// the stale_s before the sector and band take over, nobody held default seed 20's pair [s].
+  double peer_after_s = 0.6;
 };
 
 class SeparationGuard {
@@ -46,10 +62,16 @@ class SeparationGuard {
   /// hold when known), in the same frame.
   msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me,
                                const std::optional<Eigen::Vector3d>& velocity = std::nullopt) const;
+  /// Listen to the robots launched before this one directly (`<name>/state`): it yields to them.
+  void watchPeers(const std::vector<std::string>& earlier);
   bool held() const { return hold_ && hold_->hold; }
   bool teamStale() const;
+  /// The team state is older than peer_after_s (or there is none).
+  bool teamLate() const;
   /// `p` is in an inflated obstacle cell of the navigation grid (false without one).
   bool blockedAt(const Eigen::Vector3d& p) const;
+  /// Inside the inflation, or within hold_margin_m of it.
+  bool besideStructure(const Eigen::Vector3d& p) const;
   /// No inflated obstacle within back_off_check_m of `p` along `direction`.
   bool freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const;
   /// Commands changed so far (held or kept in the sector).
@@ -67,6 +89,12 @@ class SeparationGuard {
   mutable Time last_hold_step_;
   std::optional<msgs::HoldCommand> hold_;
   std::optional<msgs::TeamState> team_;
+  std::map<std::string, msgs::RobotState> peers_;  ///< the earlier robots, as they report themselves
+  mutable bool peer_hold_ = false;
+  /// The earlier UAV to yield to now, from the peers' own reports (stale team state only).
+  std::optional<Eigen::Vector3d> nearestPeer(const Eigen::Vector3d& p) const;  ///< fresh, airborne, carried to now
+  /// An earlier peer nearer than the hold distance now or within peer_predict_s.
+  std::optional<Eigen::Vector3d> peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const;
   mutable std::uint64_t interventions_ = 0;
   std::vector<comm::Subscription> subscriptions_;
 };

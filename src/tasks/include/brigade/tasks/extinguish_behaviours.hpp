@@ -24,10 +24,11 @@
 
 #include <Eigen/Core>
 
+#include "brigade/control/gust_estimator.hpp"
+#include "brigade/control/pi_servo.hpp"
 #include "brigade/core/params.hpp"
 #include "brigade/msgs/sensors.hpp"
 #include "brigade/tasks/fire_tasks.hpp"
-#include "brigade/control/pi_servo.hpp"
 #include "brigade/tasks/platform.hpp"
 
 namespace brigade::tasks {
@@ -159,22 +160,38 @@ struct UavServoParams {
   double integral_1_s = 0.5;        ///< facade, servo in metres: integral over proportional gain (1 / integral time)
   /// Facade, with a view that gives the jet's miss (ThermalFireView::jetMiss): the servo in metres.
   double position_gain_1_s = 4.0;
-  double position_max_speed_m_s = 1.5;  ///< gusts push at up to about 1 m/s: a slower servo is carried off
+  double position_max_speed_m_s = 3.0;  ///< gusts push at up to about 2.4 m/s (2.6 sigma, gusty bench seed 10): a slower servo is carried off
   double pump_tolerance_m = 0.12;   ///< pumps with the miss under this (the opening is 0.3 m)
   double standoff_gain_1_s = 1.5;   ///< facade: body x speed per metre off the attack distance
   /// facade: integral over proportional gain of the attack-distance hold (trial1 seed 4: a 3.6 m/s
   /// gust held for 4 s pushed a P-only hold into the wall) [1/s]
   double standoff_integral_1_s = 0.5;
+  /// Facade: the attack distance held (or where the approach left it less max_closing_m). A
+  /// drop's drift in a gust grows faster than its time of flight: from 2.0 m instead of the
+  /// missions' 2.5 m the gusty bench put 0.62 L on instead of 0.42, calm 0.95 and 0.94 [m].
+  double attack_distance_m = 2.0;
+  /// Facade: closes in on the fire by at most this from where the approach left it. The distance
+  /// is along body x, which is not the wall's normal when the UAV faces the wall obliquely: an
+  /// M600 left 3.4 m off the fire, at 40 deg to the wall, met it closing to 2.0 m (default seed 13) [m].
+  double max_closing_m = 0.5;
   double min_standoff_m = 1.8;      ///< facade: never held closer to the fire than this
   double max_standoff_m = 3.0;      ///< facade: nor farther (the jet's spread eats the opening)
-  double standoff_max_speed_m_s = 1.5;  ///< facade: a 2-sigma gust pushes at about 1 m/s towards the wall
+  double standoff_max_speed_m_s = 3.0;  ///< facade: gusty bench seed 10's 2.6-sigma gust pushed at 2.1 m/s for 3 s, through a 1.5 m/s hold into the wall
   double autopilot_lag_s = 0.4;     ///< facade: the velocity loop's lag (the drops leave with the UAV's velocity)
   /// Facade: the servos (in metres, the attack distance, the square's) take this off per m/s of
   /// the UAV's measured velocity, as FlyThrough's line servo can. Off: at 0.5 and 1.0 the gusty
   /// bench's facade put 0.29 and 0.27 L on (0.30 undamped; the gust on the drops is what misses),
   /// and trial2's facades lost 0.5-0.8 points each at 1.0.
   double damping = 0.0;
+  /// Facade: the gust at the UAV, estimated from its drift against what the autopilot flies of
+  /// the commands (control::GustEstimator), is added to the station's mean wind for the drops. The
+  /// station's mean misses the UAV's own gusts (gusty bench: 2.7 m/s, 3 s), which carry a drop
+  /// 0.17 m in its 0.3 s to the wall.
+  bool estimate_gust = true;
+  control::GustEstimatorParams gust;
   void visit(ParamVisitor& v) {
+    v.value("estimate_gust", estimate_gust, "facade: add the gust estimated from the UAV's drift to the mean wind");
+    v.group("gust", gust, "facade: the gust estimator");
     v.value("damping", damping, "facade: servo speed taken off per m/s of the UAV's velocity", {.min = 0.0, .max = 10.0});
     v.value("autopilot_lag_s", autopilot_lag_s, "facade: first-order lag of the autopilot's velocity loop [s]", positive<double>());
     v.value("gain_m_s_per_px", gain_m_s_per_px, "body speed per pixel of error [m/s/px]", positive<double>());
@@ -187,6 +204,8 @@ struct UavServoParams {
     v.value("max_speed_m_s", max_speed_m_s, "servo speed limit [m/s]", positive<double>());
     v.value("standoff_gain_1_s", standoff_gain_1_s, "facade: body x speed per metre off the attack distance [1/s]", positive<double>());
     v.value("standoff_integral_1_s", standoff_integral_1_s, "facade: integral over proportional gain of the attack-distance hold [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("attack_distance_m", attack_distance_m, "facade: attack distance held [m]", positive<double>());
+    v.value("max_closing_m", max_closing_m, "facade: farthest the attack closes in from where the approach left it [m]", {.min = 0.0, .max = 5.0});
     v.value("min_standoff_m", min_standoff_m, "facade: closest attack distance held [m]", positive<double>());
     v.value("confirm_speed_m_s", confirm_speed_m_s, "speed of the square confirmation manoeuvre [m/s]", positive<double>());
     v.value("confirm_leg_s", confirm_leg_s, "duration of one side of the square [s]", positive<double>());
@@ -194,6 +213,7 @@ struct UavServoParams {
     v.value("max_attack_s", max_attack_s, "facade: longest attack from the first lock [s]", positive<double>());
     v.value("lost_s", lost_s, "fire out of view this long while pumping aborts [s]", positive<double>());
     v.value("lock_frames", lock_frames, "frames in the zone before pumping", {.min = 1});
+    v.check(min_standoff_m <= attack_distance_m && attack_distance_m <= max_standoff_m, "attack_distance_m", "must lie within [min_standoff_m, max_standoff_m]");
   }
 };
 
@@ -369,6 +389,8 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   Time last_step_, last_in_reach_, last_command_;
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();          ///< the last velocity command (level body)
   Eigen::Vector3d velocity_estimate_ = Eigen::Vector3d::Zero();  ///< what the autopilot flies of it now
+  control::GustEstimator gust_;                                  ///< UavServoParams::estimate_gust
+  Time gust_pose_stamp_{};
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
   Eigen::Vector3d indoor_hold_at_ = Eigen::Vector3d::Zero();  ///< indoors: where the attack began (map)
   control::PiServo indoor_hold_;
