@@ -30,8 +30,11 @@ struct GustEstimatorParams {
 
 class GustEstimator {
  public:
-  explicit GustEstimator(GustEstimatorParams params = {}) : params_(params) {}
-  void reset() { started_ = false; }
+  explicit GustEstimator(GustEstimatorParams params = {}) : params_(params) { reset(); }
+  void reset() {
+    started_ = false;
+    for (auto& c : cov_) c = Eigen::Matrix2d::Zero();
+  }
   /// Advance by `dt` with the autopilot flying `flown` (map axes, the commands through its lag),
   /// then correct with the measured `position`.
   void update(double dt, const Eigen::Vector3d& flown, const Eigen::Vector3d& position);
@@ -40,7 +43,8 @@ class GustEstimator {
   /// The position the filter holds (smoother than one pose) [m].
   Eigen::Vector3d position() const { return position_; }
   bool started() const { return started_; }
-  double gustSigma(int axis) const { return std::sqrt(cov_[axis](1, 1)); }
+  /// The gust's standard deviation on `axis` (the prior's before the first update) [m/s].
+  double gustSigma(int axis) const { return started_ ? std::sqrt(cov_[axis](1, 1)) : params_.gust_sigma_m_s; }
 
  private:
   GustEstimatorParams params_;
