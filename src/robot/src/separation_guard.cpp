@@ -16,33 +16,34 @@ void SeparationGuard::watchPeers(const std::vector<std::string>& earlier) {
     subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { peers_[r.robot] = r; }));
 }
 
-std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
+std::vector<SeparationGuard::Peer> SeparationGuard::freshPeers() const {
   const Time now = bus_->now();
-  const double limit = peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m;
-  std::optional<Eigen::Vector3d> nearest;
-  double best = limit;
+  std::vector<Peer> out;
   for (const auto& [name, r] : peers_) {
     const double age = toSeconds(now - r.header.stamp);
-    if (!r.airborne || age > params_.stale_s) continue;
-    // Carried to now, then the closest approach within peer_predict_s.
-    const Eigen::Vector3d rel = r.pose.translation() + r.velocity * age - p;
-    const Eigen::Vector3d closing = r.velocity - velocity.value_or(Eigen::Vector3d::Zero());
+    if (r.airborne && age <= params_.stale_s) out.push_back({r.pose.translation() + r.velocity * age, r.velocity});
+  }
+  return out;
+}
+
+std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
+  std::optional<Eigen::Vector3d> nearest;
+  double best = peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m;
+  for (const Peer& peer : freshPeers()) {
+    // The closest approach within peer_predict_s.
+    const Eigen::Vector3d rel = peer.position - p;
+    const Eigen::Vector3d closing = peer.velocity - velocity.value_or(Eigen::Vector3d::Zero());
     const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, params_.peer_predict_s) : 0.0;
     const double d = std::min(rel.norm(), (rel + closing * t).norm());
-    if (d < best) best = d, nearest = p + rel;
+    if (d < best) best = d, nearest = peer.position;
   }
   return nearest;
 }
 
 std::optional<Eigen::Vector3d> SeparationGuard::nearestPeer(const Eigen::Vector3d& p) const {
-  const Time now = bus_->now();
   std::optional<Eigen::Vector3d> nearest;
-  for (const auto& [name, r] : peers_) {
-    const double age = toSeconds(now - r.header.stamp);
-    if (!r.airborne || age > params_.stale_s) continue;
-    const Eigen::Vector3d at = r.pose.translation() + r.velocity * age;
-    if (!nearest || (at - p).norm() < (*nearest - p).norm()) nearest = at;
-  }
+  for (const Peer& peer : freshPeers())
+    if (!nearest || (peer.position - p).norm() < (*nearest - p).norm()) nearest = peer.position;
   return nearest;
 }
 

@@ -5,8 +5,6 @@
 // noise is what a velocity from pose differences amplifies (0.06 m over 0.2 s is 0.4 m/s, over
 // the 0.3 let through 1.4 m/s of gust), and the filter weighs it against the gust's own statistics.
 
-#include <cmath>
-
 #include <Eigen/Core>
 
 #include "brigade/core/params.hpp"
@@ -30,27 +28,18 @@ struct GustEstimatorParams {
 
 class GustEstimator {
  public:
-  explicit GustEstimator(GustEstimatorParams params = {}) : params_(params) { reset(); }
-  void reset() {
-    started_ = false;
-    for (auto& c : cov_) c = Eigen::Matrix2d::Zero();
-  }
+  explicit GustEstimator(GustEstimatorParams params = {}) : params_(params) {}
   /// Advance by `dt` with the autopilot flying `flown` (map axes, the commands through its lag),
-  /// then correct with the measured `position`.
+  /// then correct with the measured `position`. The first call only starts the filter there.
   void update(double dt, const Eigen::Vector3d& flown, const Eigen::Vector3d& position);
   /// The gust now (map axes, zero before the first update) [m/s].
-  Eigen::Vector3d gust() const { return started_ ? gust_ : Eigen::Vector3d::Zero(); }
-  /// The position the filter holds (smoother than one pose) [m].
-  Eigen::Vector3d position() const { return position_; }
-  bool started() const { return started_; }
-  /// The gust's standard deviation on `axis` (the prior's before the first update) [m/s].
-  double gustSigma(int axis) const { return started_ ? std::sqrt(cov_[axis](1, 1)) : params_.gust_sigma_m_s; }
+  Eigen::Vector3d gust() const { return gust_; }
 
  private:
   GustEstimatorParams params_;
   bool started_ = false;
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero(), gust_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix2d cov_[3];
+  Eigen::Matrix2d cov_[3] = {Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
 };
 
 }  // namespace brigade::control

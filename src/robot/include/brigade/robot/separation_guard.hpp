@@ -92,7 +92,11 @@ class SeparationGuard {
   std::map<std::string, msgs::RobotState> peers_;  ///< the earlier robots, as they report themselves
   mutable bool peer_hold_ = false;
   /// The earlier UAV to yield to now, from the peers' own reports (stale team state only).
-  std::optional<Eigen::Vector3d> nearestPeer(const Eigen::Vector3d& p) const;  ///< fresh, airborne, carried to now
+  struct Peer {
+    Eigen::Vector3d position, velocity;  ///< carried to now from its report
+  };
+  std::vector<Peer> freshPeers() const;  ///< airborne, reported within stale_s
+  std::optional<Eigen::Vector3d> nearestPeer(const Eigen::Vector3d& p) const;
   /// An earlier peer nearer than the hold distance now or within peer_predict_s.
   std::optional<Eigen::Vector3d> peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const;
   mutable std::uint64_t interventions_ = 0;
