@@ -401,6 +401,7 @@ nlohmann::json runTrial(const TrialRequest& request) {
       {"launches", launches},
       {"stacks", stacks_json},
       {"station_holds", station.statistics().holds},
+      {"station_swaps", station.statistics().swaps},
       {"prior_map", map_dir.string()},
       {"out", out.string()},
       {"mapped_first", mapped},

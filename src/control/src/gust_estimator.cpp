@@ -36,4 +36,13 @@ void GustEstimator::update(double dt, const Eigen::Vector3d& flown, const Eigen:
   }
 }
 
+void GustEstimator::restartAt(double dt, const Eigen::Vector3d& position) {
+  if (!started_) return update(0, Eigen::Vector3d::Zero(), position);
+  const double a = dt > 0 ? std::exp(-dt / params_.time_constant_s) : 1.0;
+  const double prior = params_.gust_sigma_m_s * params_.gust_sigma_m_s;
+  position_ = position;
+  gust_ *= a;
+  for (auto& c : cov_) c << params_.position_sigma_m * params_.position_sigma_m, 0, 0, a * a * c(1, 1) + prior * (1 - a * a);
+}
+
 }  // namespace brigade::control

@@ -80,7 +80,20 @@ TrackerOutput UavTracker::compute(const Pose3& pose, double dt, Time stamp) {
     };
     const Eigen::Vector3d along = saturate(params_.gain_1_s * (out.target - at.closest), std::min(horizontal_limit, profile),
                                            std::min(params_.max_vertical_m_s, profile));
-    const Eigen::Vector3d back = params_.cross_track_gain_1_s * (at.closest - p);
+    const Eigen::Vector3d off = at.closest - p;
+    integral_ += params_.cross_track_gain_1_s * params_.cross_track_integral_1_s * off * std::clamp(dt, 0.0, 0.5);
+    if (integral_.norm() > params_.cross_track_integral_max_m_s) integral_ *= params_.cross_track_integral_max_m_s / integral_.norm();
+    // On a leg with a speed limit (a sweep) only across the path: along it the integral (after a
+    // corner, what was across) pushed the UAV past the limit, and a sweep at 0.6 m/s went by its
+    // fire too fast to confirm it (grand seed 6). Elsewhere the whole of it: the gust it stands
+    // for is in map axes, and taking the part along the path away at a corner let a gust push an
+    // M600 into the tower's corner (default seeds 7 and 17).
+    Eigen::Vector3d across = integral_;
+    if (speed_limit_ && at.segment + 1 < path_.size()) {
+      const Eigen::Vector3d tangent = path_[at.segment + 1] - path_[at.segment];
+      if (tangent.norm() > 1e-6) across -= tangent.normalized() * tangent.normalized().dot(across);
+    }
+    const Eigen::Vector3d back = params_.cross_track_gain_1_s * off + across;
     desired = saturate(along + back, params_.max_horizontal_m_s, params_.max_vertical_m_s);
   }
   // The ramp: the command changes by at most a * dt per call (as one vector, keeping its

@@ -37,6 +37,28 @@ TEST(GustEstimator, WhatTheAutopilotFliesIsNotAGust) {
   EXPECT_LT(est.gust().norm(), 0.01);
 }
 
+TEST(GustEstimator, AfterAPauseItStartsOverWhereItIsKeepingTheGust) {
+  // Learned 2 m/s, then 3 s in which a guard flew something else (the UAV moved 4 m): restarted
+  // there, the move is not a gust, and the gust decays as an OU process over the pause (e^-1).
+  GustEstimator est;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  const double dt = 0.05;
+  for (int i = 0; i < 200; ++i) {
+    p += 0.3 * Eigen::Vector3d(2.0, 0.0, 0.0) * dt;
+    est.update(dt, Eigen::Vector3d::Zero(), p);
+  }
+  const double learned = est.gust().x();
+  p += Eigen::Vector3d(0, 4.0, 0);
+  est.restartAt(3.0, p);
+  EXPECT_NEAR(est.gust().x(), learned * std::exp(-1.0), 1e-9);
+  for (int i = 0; i < 20; ++i) {
+    p += 0.3 * Eigen::Vector3d(2.0, 0.0, 0.0) * dt;
+    est.update(dt, Eigen::Vector3d::Zero(), p);
+  }
+  EXPECT_LT(std::abs(est.gust().y()), 0.05);
+  EXPECT_GT(est.gust().x(), learned * std::exp(-1.0));  // on its way back to 2 m/s
+}
+
 TEST(GustEstimator, TracksGustsThroughPoseNoiseBetterThanPoseDifferences) {
   // The gusty bench's gusts (2.7 m/s, 3 s) seen through a 20 Hz pose with 0.06 m of noise: the
   // filter's error is well under the gust itself and under the error of a velocity from 0.2 s of

@@ -159,6 +159,20 @@ Eigen::Matrix3d measurementCovariance(const Eigen::Vector3d& ray, double range_m
   return cov + view.position_covariance;
 }
 
+bool openGround(const map::VoxelGrid& grid, const Eigen::Vector3d& p) {
+  const auto& g = grid.geometry();
+  // The map's ground in the cell at or just under p, and nothing over it (no slab, roof or eave:
+  // outdoors; a camera at a window is under the ceiling it looks beneath).
+  bool ground = false;
+  for (const double dz : {0.5 * g.resolution, 0.0, -g.resolution}) {
+    const Eigen::Vector3i c = g.cellOf(p + Eigen::Vector3d(0, 0, dz));
+    ground = ground || (g.contains(c) && grid.occupied(c));
+  }
+  if (!ground) return false;
+  const Eigen::Vector3d above = p + Eigen::Vector3d(0, 0, 1.5 * g.resolution);
+  return !castRay(grid, above, Eigen::Vector3d::UnitZ(), std::max(0.0, g.maxCorner().z() - above.z()));
+}
+
 FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const CameraModel& camera,
                             const Viewpoint& view, const RangeInputs& inputs, const RangeParams& params) {
   FireMeasurement m;
@@ -204,6 +218,17 @@ FireMeasurement measureBlob(const FireBlob& blob, const Segmentation& seg, const
       tan_incidence = grazing(range);
       range_sigma = std::hypot(params.map_sigma_m + params.map_sigma_per_m * range, range * angle_sigma * tan_incidence);
       m.source = RangeSource::Map;
+    }
+  }
+  // A hit on open ground: onto the altimeter's plane (RangeParams::ground_snap_m).
+  if ((m.source == RangeSource::Lidar || m.source == RangeSource::Map) && params.ground_snap_m > 0 && view.ground_z && inputs.map &&
+      dir.z() < -0.05 && origin.z() > *view.ground_z + 0.5 && std::abs((origin + range * dir).z() - *view.ground_z) < params.ground_snap_m) {
+    const double on_plane = (origin.z() - *view.ground_z) / -dir.z();
+    if (openGround(*inputs.map, origin + on_plane * dir)) {
+      range = on_plane;
+      range_sigma = params.ground_sigma_m / -dir.z();
+      tan_incidence = std::sqrt(1 - dir.z() * dir.z()) / std::max(0.1, -dir.z());
+      m.source = RangeSource::Ground;
     }
   }
   if (m.source == RangeSource::None && view.ground_z && dir.z() < -0.05 && origin.z() > *view.ground_z) {

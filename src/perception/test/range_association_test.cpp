@@ -174,18 +174,29 @@ TEST(RangeAssociation, AGrazingRaySharesMoreOfItsErrorWithEveryFrame) {
   EXPECT_GT(ray.dot(oblique.covariance * ray), (p.map_sigma_m + p.map_sigma_per_m * oblique.range_m) * (p.map_sigma_m + p.map_sigma_per_m * oblique.range_m));
 }
 
-TEST(RangeAssociation, GroundFireFromTheAltitude) {
-  // A nadir-ish camera 10 m up, looking 45 degrees down: the optical axis meets the ground 10 m ahead.
+/// A camera at `at` looking along +x, 45 degrees down (its optical axis meets z = at.z - d at x = d).
+Viewpoint lookingDown45(const Eigen::Vector3d& at) {
   Eigen::Matrix3d optical_from_body;
   optical_from_body << 0, -1, 0, 0, 0, -1, 1, 0, 0;
   Viewpoint view;
-  view.T_map_camera.linear() =
-      Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix() * optical_from_body.transpose();
-  view.T_map_camera.translation() = Eigen::Vector3d(0, 0, 10.5);
-  view.ground_z = 0.5;
+  view.T_map_camera.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix() * optical_from_body.transpose();
+  view.T_map_camera.translation() = at;
+  return view;
+}
+
+/// A small blob at the image centre (on the optical axis).
+FireBlob centreBlob() {
   FireBlob blob;
   blob.centroid = {160, 120};
   blob.area = 20;
+  return blob;
+}
+
+TEST(RangeAssociation, GroundFireFromTheAltitude) {
+  // A nadir-ish camera 10 m up, looking 45 degrees down: the optical axis meets the ground 10 m ahead.
+  Viewpoint view = lookingDown45({0, 0, 10.5});
+  view.ground_z = 0.5;
+  const FireBlob blob = centreBlob();
   Segmentation seg;
   const auto m = measureBlob(blob, seg, camera320(), view, {});
   EXPECT_EQ(m.source, RangeSource::Ground);
@@ -197,6 +208,42 @@ TEST(RangeAssociation, GroundFireFromTheAltitude) {
   const auto far = measureBlob(blob, seg, camera320(), view, {});
   EXPECT_EQ(far.source, RangeSource::None);
   EXPECT_GT(far.covariance.eigenvalues().real().maxCoeff(), 50.0);
+}
+
+TEST(RangeAssociation, AMapHitOnOpenGroundGoesOntoTheAltimetersPlaneButNotUnderASlab) {
+  // A ground layer (cells z in [0, 0.2): its face 0.2 m up) and a 4 m slab over x 8..12: the
+  // camera 10 m up looks 45 deg down. Ahead at 10 m the map's face is 0.2 m high, so the map ray
+  // stops 0.28 m short along the ray; taken onto the altimeter's plane (z = 0) it is at x = 10.5.
+  // The same hit under the slab (an indoor fire through a window) keeps the map's range.
+  map::GridGeometry g;
+  g.origin = Eigen::Vector3d(-2, -4, 0);
+  g.resolution = 0.2;
+  g.size = Eigen::Vector3i(80, 40, 60);
+  map::VoxelGrid grid(g, map::CellState::Free);
+  for (int x = 0; x < g.size.x(); ++x)
+    for (int y = 0; y < g.size.y(); ++y) grid.set({x, y, 0}, map::CellState::Occupied);
+  Viewpoint view = lookingDown45({0, 0, 10.5});
+  view.ground_z = 0.0;
+  const FireBlob blob = centreBlob();
+  Segmentation seg;
+  RangeInputs in;
+  in.map = &grid;
+  const auto open = measureBlob(blob, seg, camera320(), view, in);
+  EXPECT_EQ(open.source, RangeSource::Ground);
+  EXPECT_NEAR(open.position.x(), 10.5, 1e-9);
+  EXPECT_NEAR(open.position.z(), 0.0, 1e-9);
+  RangeParams off;
+  off.ground_snap_m = 0;
+  const auto unsnapped = measureBlob(blob, seg, camera320(), view, in, off);
+  EXPECT_EQ(unsnapped.source, RangeSource::Map);
+  EXPECT_NEAR(unsnapped.position.z(), 0.2, 1e-6);
+  for (int x = 50; x < 70; ++x)
+    for (int y = 0; y < g.size.y(); ++y) grid.set({x, y, 20}, map::CellState::Occupied);  // the slab, z 4.0..4.2
+  // Seen from under the slab's edge height (a window), the ray reaches the ground below it.
+  view.T_map_camera.translation() = Eigen::Vector3d(6.0, 0, 3.5);
+  const auto indoor = measureBlob(blob, seg, camera320(), view, in);
+  EXPECT_EQ(indoor.source, RangeSource::Map);
+  EXPECT_NEAR(indoor.position.z(), 0.2, 1e-6);
 }
 
 TEST(RangeAssociation, ABlobTheBorderCutsIsMeasuredLooselyAcrossTheRay) {

@@ -22,7 +22,8 @@ tasks::PlatformState BusPlatform::state() const {
   tasks::PlatformState s;
   s.airborne = is_uav_ && flight_ && flight_->airborne();
   s.wind = wind_;
-  s.held = guard_ && guard_->held() && !guard_->teamStale();
+  s.held = guard_ && guard_->held();
+  s.overridden = guard_ && guard_->overriding();
   const auto latest = poses_.latest();
   if (!latest) return s;
   s.pose = latest->pose;

@@ -138,12 +138,14 @@ OnboardStack::OnboardStack(comm::Bus& bus, const TeamConfig& team, const TeamRob
   platform_ = std::make_unique<BusPlatform>(bus, name_, uav);
   if (uav) {
     guard_ = std::make_unique<SeparationGuard>(bus, name_, me.sector, me.altitude_band, map.navigation);
-    std::vector<std::string> earlier;  // the station holds the later of two UAVs: so does the guard without it
+    // The station holds the later of two UAVs and brakes the earlier: so do the guards without it.
+    std::vector<std::string> earlier, later;
+    bool after_me = false;
     for (const TeamRobot* r : team.launchSequence()) {
-      if (r->name == me.name) break;
-      earlier.push_back(r->name);
+      if (r->name == me.name) after_me = true;
+      else (after_me ? later : earlier).push_back(r->name);  // a UGV never reports itself airborne
     }
-    guard_->watchPeers(earlier);
+    guard_->watchPeers(earlier, later);
     platform_->setGuard(guard_.get());
   }
   extinguisher_ = std::make_unique<BusExtinguisher>(bus, name_);
@@ -197,6 +199,7 @@ void OnboardStack::report() {
   st.pose = s.pose;
   st.velocity = s.velocity.value_or(Eigen::Vector3d::Zero());
   st.airborne = s.airborne;
+  st.held = s.held;
   if (const auto& p = extinguisher_->payload()) {
     st.water_litres = p->water_litres;
     st.has_blanket = p->blankets_held > 0;

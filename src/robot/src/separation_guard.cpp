@@ -1,6 +1,7 @@
 #include "brigade/robot/separation_guard.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace brigade::robot {
 
@@ -11,38 +12,62 @@ SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox se
   subscriptions_.push_back(bus.subscribe<msgs::TeamState>("team/state", [this](const msgs::TeamState& t) { team_ = t; }));
 }
 
-void SeparationGuard::watchPeers(const std::vector<std::string>& earlier) {
+void SeparationGuard::watchPeers(const std::vector<std::string>& earlier, const std::vector<std::string>& later) {
   for (const auto& name : earlier)
     subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { peers_[r.robot] = r; }));
+  for (const auto& name : later)
+    subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { later_[r.robot] = r; }));
 }
 
-std::vector<SeparationGuard::Peer> SeparationGuard::freshPeers() const {
+std::vector<SeparationGuard::Peer> SeparationGuard::freshPeers(const std::map<std::string, msgs::RobotState>& reports, bool held_only) const {
   const Time now = bus_->now();
   std::vector<Peer> out;
-  for (const auto& [name, r] : peers_) {
+  for (const auto& [name, r] : reports) {
     const double age = toSeconds(now - r.header.stamp);
-    if (r.airborne && age <= params_.stale_s) out.push_back({r.pose.translation() + r.velocity * age, r.velocity});
+    if (r.airborne && age <= params_.stale_s && (r.held || !held_only)) out.push_back({r.pose.translation() + r.velocity * age, r.velocity});
   }
   return out;
 }
 
-std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
+std::optional<Eigen::Vector3d> SeparationGuard::closestApproach(const std::vector<Peer>& peers, const Eigen::Vector3d& p,
+                                                                const std::optional<Eigen::Vector3d>& velocity, double within, double predict_s) {
   std::optional<Eigen::Vector3d> nearest;
-  double best = peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m;
-  for (const Peer& peer : freshPeers()) {
-    // The closest approach within peer_predict_s.
+  double best = within;
+  for (const Peer& peer : peers) {
+    // The closest approach within predict_s.
     const Eigen::Vector3d rel = peer.position - p;
     const Eigen::Vector3d closing = peer.velocity - velocity.value_or(Eigen::Vector3d::Zero());
-    const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, params_.peer_predict_s) : 0.0;
+    const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, predict_s) : 0.0;
     const double d = std::min(rel.norm(), (rel + closing * t).norm());
     if (d < best) best = d, nearest = peer.position;
   }
   return nearest;
 }
 
+std::vector<SeparationGuard::Peer> SeparationGuard::inTheOpen(std::vector<Peer> peers, const Eigen::Vector3d& p) const {
+  std::erase_if(peers, [&](const Peer& peer) { return structureBetween(p, peer.position); });
+  return peers;
+}
+
+bool SeparationGuard::structureBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  if (!navigation_) return false;
+  const auto& g = navigation_->geometry();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.resolution))));
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Vector3i c = g.cellOf(a + (b - a) * (static_cast<double>(i) / n));
+    if (g.contains(c) && navigation_->obstacle(c)) return true;
+  }
+  return false;
+}
+
+std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
+  return closestApproach(inTheOpen(freshPeers(peers_), p), p, velocity, peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m,
+                         params_.peer_predict_s);
+}
+
 std::optional<Eigen::Vector3d> SeparationGuard::nearestPeer(const Eigen::Vector3d& p) const {
   std::optional<Eigen::Vector3d> nearest;
-  for (const Peer& peer : freshPeers())
+  for (const Peer& peer : freshPeers(peers_))
     if (!nearest || (peer.position - p).norm() < (*nearest - p).norm()) nearest = peer.position;
   return nearest;
 }
@@ -93,20 +118,28 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
   // came meanwhile. A UAV a gust pushes into the inflation during a hold is still brought back.
   std::optional<Eigen::Vector3d> other;
   bool hold_now = false;
-  if (held() && !teamStale()) {
+  bool by_peer = false;
+  if (stationHold() && !teamStale()) {
     hold_now = true;
     for (const auto& r : team_->robots)
       if (r.robot == hold_->keep_clear_of) other = r.pose.translation();
     // The station's word is late: keep clear of the nearest earlier UAV as it reports itself (the
     // team state's positions of it are up to stale_s old; backing away from one, default seed 20's
-    // held M210 flew 4 m towards the M600 below it).
-    if (teamLate())
+    // held M210 flew 4 m towards the M600 below it). A braked UAV (no one to keep clear of) hovers.
+    if (teamLate() && !hold_->keep_clear_of.empty())
       if (const auto nearest = nearestPeer(p)) other = nearest;
   } else if (teamLate()) {
     other = peerTooClose(p, velocity);
-    hold_now = other.has_value();
+    hold_now = by_peer = other.has_value();
   }
-  peer_hold_ = hold_now && teamLate();
+  peer_hold_ = hold_now && teamLate();  // also a late station hold: it goes on as a peer hold when the word is stale
+  // Not held itself, and the station's word late: brake (hover) for a later UAV held nearby.
+  bool brake = false;
+  if (!hold_now && teamLate())
+    brake = hold_now = closestApproach(inTheOpen(freshPeers(later_, true), p), p, velocity,
+                                       params_.peer_brake_distance_m + (peer_brake_ ? 0.5 : 0.0), params_.peer_predict_s).has_value();
+  peer_brake_ = brake;
+  const double back_off_within = by_peer ? std::max(params_.clear_distance_m, params_.peer_release_distance_m) : params_.clear_distance_m;
   if (hold_now && (hold_point_ || !besideStructure(p))) {
     yaw_rate = 0;
     const Time now = bus_->now();
@@ -117,7 +150,7 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
     }
     v = hold_servo_(*hold_point_ - p, toSeconds(now - last_hold_step_), velocity.value_or(Eigen::Vector3d::Zero()));
     last_hold_step_ = now;
-    if (other && (p - *other).norm() < params_.clear_distance_m) {
+    if (other && (p - *other).norm() < back_off_within) {
       Eigen::Vector3d away = p - *other;
       away.z() *= 0.5;  // mostly sideways: climbing or sinking is slow
       if (away.norm() < 1e-3) away = Eigen::Vector3d::UnitZ();
@@ -128,7 +161,18 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
       }
     }
     changed = true;
-  } else if (hold_point_.reset(); teamStale()) {
+  } else if (hold_point_.reset(); hold_now && other && (p - *other).norm() > 1e-3) {
+    // Held beside structure (the hold waits until it is clear): the task's commands go on, but
+    // not towards the UAV it must keep clear of. Passed as they were, a held M210 backed beside
+    // the tower flew its leg on at 2 m/s to 2.1 m of the braked M600 (default seed 15).
+    const Eigen::Vector3d away = (p - *other).normalized();
+    const double closing = -v.dot(away);
+    if (closing > 0) {
+      v += closing * away;
+      changed = true;
+    }
+  }
+  if (!hold_point_ && teamStale()) {
     // No news of the team: stay in the sector and the band; drift back in when outside.
     auto clamp_axis = [&](double pos, double lo, double hi, double& vel) {
       if (pos < lo) {

@@ -28,6 +28,7 @@ struct GuardTest : ::testing::Test {
   comm::InProcessNetwork net{3};
   comm::Bus bus{net, "m210_1"};
   map::NavGrid grid = wallGrid();
+  /// The station holds m210_1 for `other` at `other_at` (empty: braked, the team state without it).
   void holdFor(const std::string& other, const Eigen::Vector3d& other_at) {
     msgs::TeamState t;
     t.header.stamp = net.now();
@@ -35,7 +36,7 @@ struct GuardTest : ::testing::Test {
     r.robot = other;
     r.pose.translation() = other_at;
     r.airborne = true;
-    t.robots.push_back(r);
+    if (!other.empty()) t.robots.push_back(r);
     bus.publish("team/state", t);
     msgs::HoldCommand h;
     h.header.stamp = net.now();
@@ -43,6 +44,23 @@ struct GuardTest : ::testing::Test {
     h.keep_clear_of = other;
     bus.publish("m210_1/hold", h);
     net.runFor(milliseconds(10));
+  }
+  /// `robot` reports itself (`<robot>/state`), airborne at `where`.
+  void report(const std::string& robot, const Eigen::Vector3d& where, bool held = false) {
+    msgs::RobotState r;
+    r.header.stamp = net.now();
+    r.robot = robot;
+    r.airborne = true;
+    r.held = held;
+    r.pose.translation() = where;
+    bus.publish(robot + "/state", r);
+    net.runFor(milliseconds(10));
+  }
+  /// The station's last word (an empty team state) now.
+  void teamStateNow() {
+    msgs::TeamState t;
+    t.header.stamp = net.now();
+    bus.publish("team/state", t);
   }
   static Pose3 at(const Eigen::Vector3d& p) {
     Pose3 pose = Pose3::Identity();
@@ -114,27 +132,72 @@ TEST_F(GuardTest, WithTheStationLateItYieldsToAnEarlierUavItHearsDirectly) {
   // ahead, is backed away from as the station would have had it; 10 m off, commands pass.
   SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
   guard.watchPeers({"m600"});
-  msgs::TeamState t;
-  t.header.stamp = net.now();
-  bus.publish("team/state", t);
+  teamStateNow();
   net.runFor(milliseconds(2000));
   ASSERT_TRUE(guard.teamLate());
   ASSERT_FALSE(guard.teamStale());
-  auto report = [&](const Eigen::Vector3d& at) {
-    msgs::RobotState r;
-    r.header.stamp = net.now();
-    r.robot = "m600";
-    r.airborne = true;
-    r.pose.translation() = at;
-    bus.publish("m600/state", r);
-    net.runFor(milliseconds(10));
-  };
-  report({6.0, 5, 4});
+  report("m600", {6.0, 5, 4});
+  EXPECT_FALSE(guard.held());
   EXPECT_LT(guard.filter(forward(), at({3.0, 5, 4})).linear.x(), -0.5);
+  EXPECT_TRUE(guard.held());  // the tasks see it held (FlyThrough backs out, GoToGoal waits)
+  // Held, it backs away until the release distance (6.5 m), not only to the clear distance (6 m):
+  // hovering between the two it would stay held while the peer hovered.
+  report("m600", {9.2, 5, 4});
+  EXPECT_LT(guard.filter(forward(), at({3.0, 5, 4})).linear.x(), -0.5);
+  report("m600", {9.8, 5, 4});
+  EXPECT_NEAR(guard.filter(forward(), at({3.0, 5, 4})).linear.x(), 1.0, 1e-9);
+  EXPECT_FALSE(guard.held());
   SeparationGuard other(bus, "m210_1", {}, {}, &grid);
   other.watchPeers({"m600"});
-  report({13.0, 5, 4});
+  report("m600", {13.0, 5, 4});
   EXPECT_NEAR(other.filter(forward(), at({3.0, 5, 4})).linear.x(), 1.0, 1e-9);
+  // 4 m off with the wall between them (a slab between floors, as the station sees it): not held.
+  SeparationGuard beyond(bus, "m210_1", {}, {}, &grid);
+  beyond.watchPeers({"m600"});
+  report("m600", {12.0, 5, 4});
+  EXPECT_NEAR(beyond.filter(forward(), at({8.0, 5, 4})).linear.x(), 1.0, 1e-9);
+  EXPECT_FALSE(beyond.held());
+}
+
+TEST_F(GuardTest, HeldBesideTheWallItsTaskGoesOnButNotTowardsTheOtherUav) {
+  // 1.3 m from the wall's cell centres, within the inflation (1 m) plus the hold's margin: the
+  // hold waits, the task's commands pass, less the part that closes on the UAV 3 m south.
+  SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
+  holdFor("m600", {8.8, 2, 4});
+  ASSERT_TRUE(guard.besideStructure({8.8, 5, 4}));
+  ASSERT_FALSE(guard.blockedAt({8.8, 5, 4}));
+  msgs::VelocityCommand towards = forward();
+  towards.linear = Eigen::Vector3d(-0.5, -1.5, 0);
+  const auto v = guard.filter(towards, at({8.8, 5, 4})).linear;
+  EXPECT_NEAR(v.x(), -0.5, 1e-9);
+  EXPECT_NEAR(v.y(), 0.0, 1e-9);
+  EXPECT_NEAR(guard.filter(forward(), at({8.8, 5, 4})).linear.x(), 1.0, 1e-9);  // not closing: as it was
+}
+
+TEST_F(GuardTest, WithoutTheStationItBrakesForALaterUavHeldNearby) {
+  // No word from the station: the UAV launched after this one reports itself held 3 m off, so
+  // this one hovers (as the station's brake would have it); not held, it passes.
+  SeparationGuard guard(bus, "m600", {}, {}, &grid);
+  guard.watchPeers({}, {"m210_1"});
+  report("m210_1", {6.0, 5, 4}, false);
+  EXPECT_NEAR(guard.filter(forward(), at({3.0, 5, 4})).linear.x(), 1.0, 1e-9);
+  EXPECT_FALSE(guard.held());
+  report("m210_1", {6.0, 5, 4}, true);
+  EXPECT_LT(guard.filter(forward(), at({3.0, 5, 4})).linear.norm(), 1e-9);
+  EXPECT_TRUE(guard.held());
+}
+
+TEST_F(GuardTest, BrakedWithTheStationLateItHoversRatherThanBackingOff) {
+  // The station brakes this UAV (hold with no one to keep clear of) and then falls silent for
+  // 2 s: a peer it hears 3 m off does not turn the hover into a back-off.
+  SeparationGuard guard(bus, "m210_1", {}, {}, &grid);
+  guard.watchPeers({"m600"});
+  holdFor("", Eigen::Vector3d::Zero());  // braked: no one to keep clear of
+  net.runFor(milliseconds(2000));
+  ASSERT_TRUE(guard.teamLate());
+  report("m600", {6.0, 5, 4});
+  EXPECT_LT(guard.filter(forward(), at({3.0, 5, 4})).linear.norm(), 1e-9);
+  EXPECT_TRUE(guard.held());
 }
 
 TEST(BusPlatformIdleHold, AnAirborneUavNoTaskCommandsHoldsItsPlace) {

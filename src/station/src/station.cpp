@@ -16,6 +16,8 @@ void StationParams::visit(ParamVisitor& v) {
   v.value("brake_release_margin_m", brake_release_margin_m, "a braked UAV moves on this far beyond the hold distance [m]", {.min = 0.0});
   v.value("predict_s", predict_s, "separations are judged on the closest approach within this [s]", {.min = 0.0, .max = 10.0});
   v.value("brake_earlier_uav", brake_earlier_uav, "hover the earlier UAV of a held pair while they are within the hold distance");
+  v.value("deadlock_s", deadlock_s, "a held pair that gets no farther apart in this long swaps who yields [s] (0: never)", {.min = 0.0});
+  v.value("swap_s", swap_s, "a swap lasts at least this long, then until the pair is apart [s]", {.min = 0.0});
   v.value("takeoff_clear_height_m", takeoff_clear_height_m, "height at which a UAV out of the zone frees it [m]", positive<double>());
   v.value("relay_hz", relay_hz, "team state relay rate [Hz]", positive<double>());
   v.value("wind_window_s", wind_window_s, "anemometer readings averaged over [s]", positive<double>());
@@ -203,12 +205,28 @@ void Station::supervise() {
   };
   std::vector<bool> was_ordered(robots_.size());
   for (std::size_t j = 0; j < robots_.size(); ++j) was_ordered[j] = robots_[j].held_for.has_value() || robots_[j].braked_for.has_value();
+  // Swaps end after swap_s once the pair is apart.
+  const double now_s = now_t.seconds();
+  for (auto it = swapped_.begin(); it != swapped_.end();) {
+    const auto find = [&](const std::string& n) {
+      return std::find_if(robots_.begin(), robots_.end(), [&](const Tracked& t) { return t.spec.name == n; });
+    };
+    const auto a = find(it->first.first), b = find(it->first.second);
+    const auto d = a != robots_.end() && b != robots_.end() ? airborneApart(*a, *b) : std::nullopt;
+    if (now_s >= it->second && (!d || d->closest_m > hold_at + params_.release_margin_m)) {
+      logger("station")->info("{} and {}: apart, {} goes first again", it->first.first, it->first.second, it->first.first);
+      it = swapped_.erase(it);
+    } else {
+      ++it;
+    }
+  }
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     Tracked& b = robots_[j];
     if (!b.spec.uav || !fresh(b.spec.name)) continue;
     std::optional<std::string> closest;
     double closest_d = 1e9;
-    for (std::size_t i = 0; i < j; ++i) {
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      if (i == j || !yieldsTo(j, i)) continue;
       const auto d = airborneApart(robots_[i], b);
       if (d && d->closest_m < closest_d) {
         closest_d = d->closest_m;
@@ -236,14 +254,39 @@ void Station::supervise() {
       continue;
     }
     std::optional<std::string> by;
-    for (std::size_t j = i + 1; j < robots_.size() && !by; ++j) {
-      if (!robots_[j].held_for) continue;  // held for any UAV: held for another, it may still be close to this one
+    for (std::size_t j = 0; j < robots_.size() && !by; ++j) {
+      if (j == i || !yieldsTo(j, i) || !robots_[j].held_for) continue;  // held for any UAV: held for another, it may still be close to this one
       const auto d = airborneApart(a, robots_[j]);
       const double release = a.braked_for == robots_[j].spec.name ? hold_at + params_.brake_release_margin_m : hold_at;
       if (d && d->closest_m < release) by = robots_[j].spec.name;
     }
     if (by && !a.braked_for) logger("station")->info("{}: braked (near {}, which is held)", a.spec.name, *by);
     a.braked_for = by;
+  }
+  // Deadlocks: a UAV held for one braked for it that gets no farther from it swaps with it.
+  for (std::size_t j = 0; j < robots_.size(); ++j) {
+    Tracked& b = robots_[j];
+    const auto i = b.held_for ? std::find_if(robots_.begin(), robots_.end(), [&](const Tracked& t) { return t.spec.name == *b.held_for; }) : robots_.end();
+    const auto d = i != robots_.end() && i->braked_for == b.spec.name ? airborneApart(*i, b) : std::nullopt;
+    if (!d || params_.deadlock_s <= 0) {
+      b.waiting_since_s = -1;
+      continue;
+    }
+    const double apart = (states_.at(i->spec.name).pose.translation() - states_.at(b.spec.name).pose.translation()).norm();
+    if (b.waiting_since_s < 0 || apart > b.waiting_apart_m + 0.5) {
+      b.waiting_since_s = now_s;
+      b.waiting_apart_m = apart;
+    } else if (now_s - b.waiting_since_s > params_.deadlock_s) {
+      const std::size_t ia = static_cast<std::size_t>(i - robots_.begin());
+      const auto key = ia < j ? std::make_pair(i->spec.name, b.spec.name) : std::make_pair(b.spec.name, i->spec.name);
+      if (swapped_.erase(key) == 0) swapped_[key] = now_s + params_.swap_s;
+      ++stats_.swaps;
+      logger("station")->info("{}: held {:.0f} s {:.1f} m from {}, which waits for it: {} goes first", b.spec.name, now_s - b.waiting_since_s,
+                              apart, i->spec.name, b.spec.name);
+      b.waiting_since_s = -1;
+      b.held_for.reset();
+      i->braked_for.reset();
+    }
   }
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     Tracked& b = robots_[j];
@@ -256,6 +299,12 @@ void Station::supervise() {
     bus_->publish(b.spec.name + "/hold", h);
   }
   if (params_.retask) retask();
+}
+
+bool Station::yieldsTo(std::size_t i, std::size_t j) const {
+  const std::size_t first = std::min(i, j), second = std::max(i, j);
+  const bool swapped = swapped_.count({robots_[first].spec.name, robots_[second].spec.name}) > 0;
+  return (i > j) != swapped;
 }
 
 void Station::retask() {

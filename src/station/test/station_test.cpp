@@ -166,6 +166,35 @@ TEST_F(StationTest, HoldsTheLaterUavWhenTwoComeTooCloseBrakesTheEarlierOneAndRel
   EXPECT_FALSE(a.holds.back().hold);
 }
 
+TEST_F(StationTest, AHeldPairThatWaitsForEachOtherSwapsUntilItIsApart) {
+  // The later UAV, held 4 m from the braked earlier one, cannot back away (a wall behind it): after
+  // deadlock_s (10 s) the earlier one yields and backs away from it, the later one goes first;
+  // once they are apart (after swap_s) the order is the launch order again.
+  FakeRobot a(net, "m600", {10, 0, 5}), b(net, "m210_1", {14, 0, 5});
+  a.state.airborne = b.state.airborne = true;
+  Station station(bus, {robot("m600", true, 0.0), robot("m210_1", true, 0.0)}, params);
+  station.start();
+  net.runFor(milliseconds(9000));
+  ASSERT_FALSE(b.holds.empty());
+  EXPECT_TRUE(b.holds.back().hold);
+  EXPECT_EQ(b.holds.back().keep_clear_of, "m600");
+  EXPECT_EQ(a.holds.back().keep_clear_of, "");  // braked
+  net.runFor(milliseconds(3000));
+  EXPECT_EQ(station.statistics().swaps, 1u);
+  EXPECT_TRUE(a.holds.back().hold);
+  EXPECT_EQ(a.holds.back().keep_clear_of, "m210_1") << "the earlier one backs away now";
+  EXPECT_EQ(b.holds.back().keep_clear_of, "") << "the later one is braked while the other is near";
+  a.state.pose.translation() = Eigen::Vector3d(8, 0, 5);  // 6 m: past the brake's release
+  net.runFor(milliseconds(2000));
+  EXPECT_FALSE(b.holds.back().hold) << "the later one goes first";
+  a.state.pose.translation() = Eigen::Vector3d(4, 0, 5);  // 10 m apart
+  net.runFor(milliseconds(31000));
+  b.state.pose.translation() = Eigen::Vector3d(6, 0, 5);  // 2 m: the launch order holds again
+  net.runFor(milliseconds(2000));
+  EXPECT_EQ(b.holds.back().keep_clear_of, "m600");
+  EXPECT_EQ(station.statistics().swaps, 1u);
+}
+
 TEST_F(StationTest, AHeldUavKeepsClearOfTheNearestAndEveryUavNearAHeldOneIsBraked) {
   // m210_2 is held for the M600; then the M600 moves off and m210_1 comes within 3 m of it: it
   // keeps clear of m210_1 now, and m210_1 (earlier in the order) hovers.

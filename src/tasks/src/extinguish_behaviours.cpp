@@ -12,6 +12,11 @@ namespace brigade::tasks {
 namespace {
 double clampAbs(double v, double limit) { return std::clamp(v, -limit, limit); }
 
+/// The measured velocity in the yaw-aligned body frame (zero when unknown).
+Eigen::Vector3d bodyVelocity(const PlatformState& s) {
+  return s.velocity ? Eigen::Vector3d(yawOnly(s.pose).linear().transpose() * *s.velocity) : Eigen::Vector3d::Zero();
+}
+
 /// Moves `target` towards where the frame placed the fire, per level body axis: u runs along
 /// body -y in both cameras, v along body -x (nadir) or -z (front). Along an image axis the border
 /// cuts, the fire's centre lies past the seen centroid, so the seen place only bounds it: the
@@ -223,6 +228,7 @@ void UavWaterBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   velocity_estimate_.setZero();
   gust_ = control::GustEstimator(facade_.gust);
   gust_pose_stamp_ = platform_.state().stamp;
+  gust_paused_ = false;
   seen_from_.reset();
   indoor_hold_at_ = platform_.state().pose.translation();
   indoor_hold_ = control::PiServo{indoor_.hold_gain_1_s, indoor_.hold_gain_1_s * indoor_.hold_integral_1_s, indoor_.hold_speed_m_s};
@@ -243,9 +249,6 @@ double UavWaterBehaviour::standoffHold(double dt) {
   return standoff_servo_(Eigen::Vector3d(ahead - standoff_m_, 0, 0), dt, bodyVelocity(s)).x();
 }
 
-Eigen::Vector3d UavWaterBehaviour::bodyVelocity(const PlatformState& s) {
-  return s.velocity ? Eigen::Vector3d(yawOnly(s.pose).linear().transpose() * *s.velocity) : Eigen::Vector3d::Zero();
-}
 
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
   // The autopilot follows the command behind a first-order lag: the drops leave with that.
@@ -274,8 +277,28 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
   // The gust estimate follows every new pose, from the attack's start.
+  // Held, the guard flies its own commands: what the servos integrate meanwhile is the hold's
+  // offset, not a gust's (wound up over a station's brake to 3 m/s, they threw default seed 18's
+  // M600 into the wall when the brake lapsed), so they start over when released.
+  if (state.overridden) {
+    metric_servo_.reset();
+    standoff_servo_.reset();
+    confirm_servo_.reset();
+    indoor_hold_.reset();
+  }
+  // Held, the drift against these commands is not a gust either: the gust estimate starts over
+  // from the measured velocity when released.
   if (!is_indoor_ && facade_.estimate_gust && state.stamp > gust_pose_stamp_) {
-    gust_.update(toSeconds(state.stamp - gust_pose_stamp_), level.linear() * velocity_estimate_, state.pose.translation());
+    const double since = toSeconds(state.stamp - gust_pose_stamp_);
+    if (state.overridden) {
+      gust_paused_ = true;
+    } else if (gust_paused_) {
+      gust_paused_ = false;
+      gust_.restartAt(since, state.pose.translation());
+      velocity_estimate_ = bodyVelocity(state);
+    } else {
+      gust_.update(since, level.linear() * velocity_estimate_, state.pose.translation());
+    }
     gust_pose_stamp_ = state.stamp;
   }
   const int lock_frames = is_indoor_ ? indoor_.lock_frames : facade_.lock_frames;
@@ -419,7 +442,7 @@ void UavBlanketBehaviour::start(const FireExtinguishGoal& goal, Time now) {
   seen_during_pass_ = false;
   passes_ = 1;
   placing_ = false;
-  servo_ = control::PiServo{p_.position_gain_1_s, p_.position_gain_1_s * p_.integral_1_s, p_.max_speed_m_s};
+  servo_ = control::PiServo{p_.position_gain_1_s, p_.position_gain_1_s * p_.integral_1_s, p_.position_max_speed_m_s, p_.damping};
   last_step_ = now;
 }
 
@@ -447,6 +470,7 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   // over the target; along an image axis the border cuts (the centroid pulled towards the UAV)
   // the target stays where it is.
   const PlatformState state = platform_.state();
+  if (state.overridden) servo_.reset();  // the hold's offset is not the gust's (UavWaterBehaviour::step)
   const Pose3 level = yawOnly(state.pose);
   const auto seen = fire ? view_.fireSeenInMap("nadir", target_) : std::nullopt;
   if (seen) {
@@ -464,16 +488,20 @@ TaskStep UavBlanketBehaviour::step(Time now, FireExtinguishFeedback& feedback, F
   last_step_ = now;
   const bool along_pass = phase_ == Phase::BackOff || phase_ == Phase::Unrolled || phase_ == Phase::Pass;
   double along_error = 0;  // how far the sheet is behind the pass's schedule
+  // The servo damps the drift from the pass's own speed along body x (horizontal only).
+  Eigen::Vector3d drift = bodyVelocity(state);
+  drift.z() = 0;
   if (along_pass && placed) {
     const double rate = phase_ == Phase::BackOff ? p_.pass_speed_m_s : phase_ == Phase::Pass ? -p_.pass_speed_m_s : 0.0;
+    drift.x() += rate;
     along_ref_ = along_ref_ ? *along_ref_ + rate * dt : from_sheet.x();
     along_error = from_sheet.x() - *along_ref_;
   }
   // Over the fire (confirm to descend) the servo centres the body; backing off and passing it
   // keeps the sheet on the pass line and on schedule.
   const Eigen::Vector3d pi = !placed || phase_ == Phase::Climb ? Eigen::Vector3d::Zero()
-                             : along_pass ? servo_(Eigen::Vector3d(along_error, from_sheet.y(), 0), dt)
-                                          : servo_(Eigen::Vector3d(offset.x(), offset.y(), 0), dt);
+                             : along_pass ? servo_(Eigen::Vector3d(along_error, from_sheet.y(), 0), dt, drift)
+                                          : servo_(Eigen::Vector3d(offset.x(), offset.y(), 0), dt, drift);
   const double dz = goal_.fire_position.z() + p_.release_height_m - state.pose.translation().z();
   // The velocity that centres the UAV over the fire, and whether it is centred.
   auto centring = [&]() -> std::pair<Eigen::Vector3d, bool> {

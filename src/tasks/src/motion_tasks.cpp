@@ -179,7 +179,10 @@ void GoToGoalTask::start(const GoToGoalGoal& goal, Time now) {
   target_ = checked_target_;
   target_moved_ = checked_moved_;
   global_path_ = planned_.points;
-  if (platform_.isUav()) uav_.setSpeedLimit(goal.max_speed_m_s);
+  if (platform_.isUav()) {
+    uav_.setSpeedLimit(goal.max_speed_m_s);
+    uav_.resetIntegral();
+  }
   track(global_path_);
   last_step_ = last_progress_ = next_local_ = now;
   last_position_ = platform_.state().pose.translation();
@@ -271,6 +274,7 @@ msgs::VelocityCommand GoToGoalTask::straightCommand(const PlatformState& s, doub
     line_committed_ = false;
     line_calm_since_.reset();
   }
+  if (s.overridden) line_servo_.reset();  // what it integrates meanwhile is the hold's offset (see step())
   if (!line_committed_ && !s.held) {
     if (!calm) line_calm_since_.reset();
     else if (!line_calm_since_) line_calm_since_ = now;
@@ -302,6 +306,13 @@ TaskStep GoToGoalTask::step(Time now, GoToGoalFeedback& feedback, GoToGoalResult
   const double dt = std::max(1e-3, toSeconds(now - last_step_));
   last_step_ = now;
   if (local_ && compute_ && local_params_.enabled && !goal_.straight_clearance_m) stepLocal(now, p);
+  // Held, the guard flies other commands: the offset from the path (or from a window's line) is
+  // the hold's, not a gust's. Integrated over a hold, it threw M210s released beside the tower's
+  // windows into the wall (default seeds 12 and 18: the line servo asked for 2 m/s down).
+  if (s.overridden && platform_.isUav()) {
+    uav_.resetIntegral();
+    hold_servo_.reset();
+  }
   const control::TrackerOutput out = platform_.isUav() ? uav_.compute(s.pose, dt, now) : ugv_.compute(s.pose, now);
   Eigen::Vector3d to_goal = target_ - p;
   if (!platform_.isUav()) to_goal.z() = 0;

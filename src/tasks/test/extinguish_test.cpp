@@ -27,6 +27,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
   Time now;
   Eigen::Vector3d drift = Eigen::Vector3d::Zero();  ///< a steady gust the autopilot lets through [m/s]
   std::optional<Eigen::Vector3d> wind;               ///< the station's mean wind, when it has one
+  bool held = false;  ///< a guard's hold: the behaviour's commands are not flown
 
   // Platform
   bool isUav() const override { return uav; }
@@ -37,6 +38,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
     s.airborne = uav;
     s.stamp = now;
     s.wind = wind;
+    s.held = s.overridden = held;
     return s;
   }
   void sendVelocity(const msgs::VelocityCommand& c) override { cmd = c; }
@@ -112,7 +114,7 @@ struct World : Platform, ThermalFireView, Extinguisher {
     now += secondsToDuration(dt);
     Eigen::Vector3d v = cmd.linear;
     if (cmd.header.frame_id == "base_link") v = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * v;
-    if (uav) position += (v + drift) * dt;
+    if (uav) position += ((held ? Eigen::Vector3d::Zero() : v) + drift) * dt;
     yaw += cmd.yaw_rate * dt;
     if (pt.mode == msgs::PanTiltCommand::Mode::Velocity) {
       pan += pt.pan * dt;
@@ -431,6 +433,27 @@ TEST(Extinguish, FacadeJetIsModelledInTheStationsWindWithTheUavsOwnVelocity) {
   }
   EXPECT_GT(fastest, 0.1);                       // moving across towards the fire
   EXPECT_LT(fastest, p.position_max_speed_m_s);  // never more than it commanded
+}
+
+TEST(Extinguish, FacadeServosDoNotWindUpWhileAGuardHoldsTheUav) {
+  // Held for 10 s 0.25 m beside its aim point (the guard flies the hold, not these commands), the
+  // attack's servos do not integrate the hold's offset: released, it asks for about the
+  // proportional pull (4 1/s x 0.25 m), not the servos' 3 m/s limit a wound-up integral asks for.
+  JetWorld w;
+  w.fire_at = Eigen::Vector3d(2.5, 0.25, 3.0);
+  w.position = Eigen::Vector3d(0, 0, 3.0);
+  w.held = true;
+  UavServoParams p;
+  UavWaterBehaviour b(w, w, w, p);
+  FireExtinguishResult r;
+  int step = 0;
+  double first_released = 0;
+  run(b, w, {ExtinguishVariant::UavFacadeWater, w.fire_at}, 11, r, [&] {
+    if (++step == 200) w.held = false;
+    if (step == 201) first_released = std::abs(w.cmd.linear.y());
+  });
+  EXPECT_GT(first_released, 0.3);
+  EXPECT_LT(first_released, 2.0);
 }
 
 TEST(Extinguish, FacadeAttackClosesToItsAttackDistanceByAtMostHalfAMetre) {

@@ -77,6 +77,30 @@ TaskStep flyUntilDone(GoToGoalTask& task, FlyingRobot& robot, int steps, GoToGoa
   return s;
 }
 
+TEST(GoToGoal, AUavReachesItsGoalAgainstAGustTheTrackersPullAloneCannotTakeOut) {
+  // A steady 1.2 m/s push across the way (0.3 of a 4 m/s gust through the velocity loop): the
+  // tracker's P pull back balances it a metre off its path, and it stalls a metre from the goal
+  // (trial1 seed 4: an M600 beside its attack point); with the integral of the offset it arrives.
+  const map::NavGrid prior = airspace(0.6);
+  planning::GlobalPlanner planner(prior, {});
+  auto run = [&](double integral_1_s, GoToGoalResult& r) {
+    FlyingRobot robot({3, 6, 3});
+    control::UavTrackerParams tracker;
+    tracker.cross_track_integral_1_s = integral_1_s;
+    GoToGoalTask task(robot, planner, tracker);
+    GoToGoalGoal goal;
+    goal.waypoint = Eigen::Vector3d(9, 6, 3);
+    EXPECT_EQ(task.check(goal), "");
+    task.start(goal, Time{});
+    GoToGoalFeedback f;
+    return flyUntilDone(task, robot, 1200, f, r, [&](const Eigen::Vector3d&) { robot.last.linear += Eigen::Vector3d(0, -1.2, 0); });
+  };
+  GoToGoalResult with, without;
+  EXPECT_EQ(run(0.5, with), TaskStep::Succeeded) << with.message;
+  EXPECT_EQ(run(0.0, without), TaskStep::Aborted);
+  EXPECT_NE(without.message.find("no progress"), std::string::npos) << without.message;
+}
+
 TEST(GoToGoalLocal, GoesAroundAnObstacleThePriorMapLacks) {
   const map::NavGrid prior = airspace(0.6);  // nothing in the way on the prior map
   planning::GlobalPlanner planner(prior, {});

@@ -32,6 +32,9 @@ class GustEstimator {
   /// Advance by `dt` with the autopilot flying `flown` (map axes, the commands through its lag),
   /// then correct with the measured `position`. The first call only starts the filter there.
   void update(double dt, const Eigen::Vector3d& flown, const Eigen::Vector3d& position);
+  /// Start over at `position` after `dt` seconds without updates (what was flown is not known: a
+  /// guard overrode the commands), keeping the gust as predicted over them.
+  void restartAt(double dt, const Eigen::Vector3d& position);
   /// The gust now (map axes, zero before the first update) [m/s].
   Eigen::Vector3d gust() const { return gust_; }
 

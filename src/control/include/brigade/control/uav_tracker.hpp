@@ -29,6 +29,12 @@ struct UavTrackerParams {
   double gain_1_s = 1.0;             ///< proportional gain per axis [1/s]
   /// Gain back onto the path [1/s], outside the speed limit: gusts pass the velocity loop in part.
   double cross_track_gain_1_s = 1.2;
+  /// The pull back also integrates the offset (map axes, kept across re-plans: it stands for the
+  /// gust, not the path): the P pull alone let a 3-4 m/s gust (1 m/s of it through the velocity
+  /// loop) hold an M600 1.2 m short of its attack point (trial1 seed 4, full mode) and push one
+  /// 1.2 m off its path 2 m from the tower into its corner (default seed 12).
+  double cross_track_integral_1_s = 0.5;   ///< integral over cross_track_gain_1_s [1/s]
+  double cross_track_integral_max_m_s = 1.2;  ///< the most the integral asks for [m/s]
   double max_horizontal_m_s = 2.0;
   double max_vertical_m_s = 1.0;
   double max_acceleration_m_s2 = 1.5;
@@ -46,6 +52,8 @@ struct UavTrackerParams {
     v.value("lookahead_m", lookahead_m, "carrot distance along the path [m]", positive<double>());
     v.value("gain_1_s", gain_1_s, "proportional gain per axis [1/s]", positive<double>());
     v.value("cross_track_gain_1_s", cross_track_gain_1_s, "gain back onto the path, outside the speed limit [1/s]", positive<double>());
+    v.value("cross_track_integral_1_s", cross_track_integral_1_s, "integral of the offset from the path over the gain back onto it [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("cross_track_integral_max_m_s", cross_track_integral_max_m_s, "the most the integral of the offset asks for [m/s]", {.min = 0.0, .max = 5.0});
     v.value("max_horizontal_m_s", max_horizontal_m_s, "horizontal speed limit per axis [m/s]", positive<double>());
     v.value("max_vertical_m_s", max_vertical_m_s, "vertical speed limit [m/s]", positive<double>());
     v.value("max_acceleration_m_s2", max_acceleration_m_s2, "trapezoidal profile acceleration [m/s^2]", positive<double>());
@@ -71,6 +79,8 @@ class UavTracker {
   /// (for the acceleration limit).
   TrackerOutput compute(const Pose3& pose, double dt, Time stamp);
   const UavTrackerParams& params() const { return params_; }
+  /// Forget the integral of the offset from the path (a new goal).
+  void resetIntegral() { integral_.setZero(); }
   /// The carrot `lookahead_m` along the path from `at`, pulled back so that the chord from `p`
   /// passes every path vertex before it within `max_chord_deviation_m`.
   Eigen::Vector3d carrot(const Eigen::Vector3d& p, const PathPosition& at) const;
@@ -86,6 +96,7 @@ class UavTracker {
   std::optional<double> speed_limit_;
   std::size_t progress_ = 0;
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  ///< of the offset from the path (map axes)
 };
 
 }  // namespace brigade::control

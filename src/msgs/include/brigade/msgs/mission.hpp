@@ -41,6 +41,9 @@ struct RobotState {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< localized, in "map"
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< "map" axes [m/s]
   bool airborne = false;
+  /// Held for another UAV (by the station, or yielding to one on its own): without the station
+  /// the UAV it yields to brakes for it, as the station would have had it.
+  bool held = false;
   double battery_fraction = 1.0;
   double water_litres = 0;
   bool has_blanket = false;

@@ -54,7 +54,14 @@ struct RangeParams {
   /// grazing angle, is the part of a measurement's error that averaging frames does not shrink
   /// (grand seed 9: seven frames from 7 m, 68 deg off the wall's normal, were 0.76 m off) [rad].
   double shared_angle_sigma_rad = 0.02;
+  /// A LIDAR or map hit this near the altimeter's ground, on the map's ground with open sky
+  /// above it, is taken onto the altimeter's plane: the prior map's ground cell puts its face a
+  /// cell high (0.6 m along a ray 20 deg down), and an oblique blob's median LIDAR range is not
+  /// its centroid's (the blanket's fire was 0.33 m off). Open sky only: an indoor fire seen
+  /// through a window beside the ground became an outdoor one (default seed 14) [m]; 0: off.
+  double ground_snap_m = 0.5;
   void visit(ParamVisitor& v) {
+    v.value("ground_snap_m", ground_snap_m, "hits this near the altimeter's open ground go onto its plane [m] (0: off)", {.min = 0.0, .max = 2.0});
     v.value("shared_angle_sigma_rad", shared_angle_sigma_rad, "angle error every frame from a viewpoint shares [rad]", {.min = 0.0, .max = 0.5});
     v.value("margin_px", margin_px, "LIDAR points within this many pixels of a blob count [px]", {.min = 0, .max = 50});
     v.value("min_points", min_points, "fewest LIDAR points on a blob for a LIDAR range", {.min = 1});
@@ -90,6 +97,9 @@ std::optional<LidarRange> lidarRange(const FireBlob& blob, const Segmentation& s
 /// Amanatides-Woo); nothing within `max_range_m` or outside the grid.
 std::optional<double> castRay(const map::VoxelGrid& grid, const Eigen::Vector3d& origin,
                               const Eigen::Vector3d& unit_direction, double max_range_m);
+/// `p` lies on the map's ground (an occupied cell at it or just under it) with nothing over it in
+/// the map: open ground, outdoors.
+bool openGround(const map::VoxelGrid& grid, const Eigen::Vector3d& p);
 /// |cos| of the angle between a unit ray and the normal of the voxel face it enters at `range_m`
 /// (the axis along which the cell changes there); 1 when that cannot be told.
 double faceIncidenceCosine(const map::VoxelGrid& grid, const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_direction, double range_m);

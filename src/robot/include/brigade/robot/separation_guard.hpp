@@ -44,12 +44,18 @@ struct SeparationGuardParams {
   /// peer_predict_s would be, nearer than this, until it is peer_release_distance_m off. The bands
   /// alone let default seed 20's M600 (at 4.8 m, band [2, 5]) and floor-1 M210 (7.0 m, band
   /// [5.5, 9]) come within 2.2 m in the station's outage.
+  /// Held by a peer it backs away until the release distance (not only clear_distance_m).
   double peer_hold_distance_m = 5.0;
   double peer_release_distance_m = 6.5;
   double peer_predict_s = 1.5;
   /// The peers are heard from once the team state is this old (the station relays at 2 Hz): in
   /// the stale_s before the sector and band take over, nobody held default seed 20's pair [s].
   double peer_after_s = 0.6;
+  /// Without the station, a later UAV held for this one and nearer than this (now or within
+  /// peer_predict_s) has it brake, as the station's brake_earlier_uav does, until it is this plus
+  /// 0.5 m off: the station's brake lapsed with its word, and default seed 15's M600 flew on at
+  /// the floor-1 M210 it had braked for, held against the tower (2.0 m) [m].
+  double peer_brake_distance_m = 5.0;
 };
 
 class SeparationGuard {
@@ -62,9 +68,14 @@ class SeparationGuard {
   /// hold when known), in the same frame.
   msgs::VelocityCommand filter(const msgs::VelocityCommand& command, const Pose3& me,
                                const std::optional<Eigen::Vector3d>& velocity = std::nullopt) const;
-  /// Listen to the robots launched before this one directly (`<name>/state`): it yields to them.
-  void watchPeers(const std::vector<std::string>& earlier);
-  bool held() const { return hold_ && hold_->hold; }
+  /// Listen to the other robots directly (`<name>/state`): without the station it yields to those
+  /// launched before it, and brakes (hovers) for a later one that reports itself held nearby.
+  void watchPeers(const std::vector<std::string>& earlier, const std::vector<std::string>& later = {});
+  /// Held now: by the station (its word fresh), or yielding to a peer without it (as of the last
+  /// filter()). The tasks see this as PlatformState::held (FlyThrough backs out, GoToGoal waits).
+  bool held() const { return (stationHold() && !teamStale()) || peer_hold_ || peer_brake_; }
+  /// The last filter() flew the hold's own command (a hold begun, not one waiting beside structure).
+  bool overriding() const { return hold_point_.has_value(); }
   bool teamStale() const;
   /// The team state is older than peer_after_s (or there is none).
   bool teamLate() const;
@@ -72,6 +83,9 @@ class SeparationGuard {
   bool blockedAt(const Eigen::Vector3d& p) const;
   /// Inside the inflation, or within hold_margin_m of it.
   bool besideStructure(const Eigen::Vector3d& p) const;
+  /// An obstacle cell of the navigation grid on the segment from `a` to `b` (a slab between two
+  /// floors): the station does not hold such a pair, nor does the guard without it.
+  bool structureBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   /// No inflated obstacle within back_off_check_m of `p` along `direction`.
   bool freeAlong(const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const;
   /// Commands changed so far (held or kept in the sector).
@@ -90,12 +104,21 @@ class SeparationGuard {
   std::optional<msgs::HoldCommand> hold_;
   std::optional<msgs::TeamState> team_;
   std::map<std::string, msgs::RobotState> peers_;  ///< the earlier robots, as they report themselves
+  std::map<std::string, msgs::RobotState> later_;  ///< the later robots, as they report themselves
   mutable bool peer_hold_ = false;
+  mutable bool peer_brake_ = false;
+  bool stationHold() const { return hold_ && hold_->hold; }
   /// The earlier UAV to yield to now, from the peers' own reports (stale team state only).
   struct Peer {
     Eigen::Vector3d position, velocity;  ///< carried to now from its report
   };
-  std::vector<Peer> freshPeers() const;  ///< airborne, reported within stale_s
+  /// Airborne, reported within stale_s; of the later robots only those held.
+  std::vector<Peer> freshPeers(const std::map<std::string, msgs::RobotState>& reports, bool held_only = false) const;
+  /// Those of `peers` with no structure between them and `p`.
+  std::vector<Peer> inTheOpen(std::vector<Peer> peers, const Eigen::Vector3d& p) const;
+  /// The nearest of `peers` nearer than `within` now or within peer_predict_s (closing at `velocity`).
+  static std::optional<Eigen::Vector3d> closestApproach(const std::vector<Peer>& peers, const Eigen::Vector3d& p,
+                                                        const std::optional<Eigen::Vector3d>& velocity, double within, double predict_s);
   std::optional<Eigen::Vector3d> nearestPeer(const Eigen::Vector3d& p) const;
   /// An earlier peer nearer than the hold distance now or within peer_predict_s.
   std::optional<Eigen::Vector3d> peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const;

@@ -57,6 +57,13 @@ struct StationParams {
   /// beyond it (the later one backs off slower than the earlier one flies).
   double brake_release_margin_m = 0.5;
   bool brake_earlier_uav = true;  ///< false: only the later UAV of a pair is held (as before)
+  /// A held UAV that cannot back away (a wall behind it) and the earlier one braked for it wait
+  /// for each other: once the pair has not got 0.5 m farther apart in this long, they swap (the
+  /// earlier one yields and backs away, the later one goes first) for at least swap_s and until
+  /// they are apart. Default seeds 15 and 18: an M600 and an M210 held against the tower waited
+  /// 150 s and more [s]; 0: never.
+  double deadlock_s = 10.0;
+  double swap_s = 30.0;
   /// Separations are judged on the closest approach within this, from the reported positions
   /// and velocities carried to now (two UAVs closing at 4 m/s need about that to stop) [s].
   double predict_s = 1.5;
@@ -103,6 +110,7 @@ struct StationStatistics {
   std::vector<StationAward> awards;
   std::uint64_t offers = 0;
   std::uint64_t holds = 0;         ///< hold orders given
+  std::uint64_t swaps = 0;         ///< held pairs that waited for each other and swapped (StationParams::deadlock_s)
   std::size_t fires_reported = 0;  ///< distinct fire reports relayed
 };
 
@@ -149,7 +157,12 @@ class Station {
     double launch_time_s = 0, last_send_s = -1e9;
     std::optional<std::string> held_for;  ///< held to keep clear of this UAV
     std::optional<std::string> braked_for;  ///< hovering while this UAV, held for it, is close
+    double waiting_since_s = -1, waiting_apart_m = 0;  ///< held with the other braked: since, how far apart then
   };
+  /// Does robots_[i] yield to robots_[j] (the later one of a pair, unless a deadlock swapped them)?
+  bool yieldsTo(std::size_t i, std::size_t j) const;
+  /// Pairs (earlier, later) swapped by a deadlock, with the earliest time the swap may end [s].
+  std::map<std::pair<std::string, std::string>, double> swapped_;
   void supervise();
   void relay();
   void retask();

@@ -267,6 +267,11 @@ struct BlanketParams {
   /// chases its own tilt.
   double position_gain_1_s = 1.5;
   double integral_1_s = 0.5;        ///< integral over proportional gain of the position servo [1/s]
+  /// The position servo's limit and damping: at 1 m/s and undamped, a 4 m/s gust (1.2 m/s of it
+  /// through the velocity loop) carried the M600's sheet 0.4-0.7 m off the pass line on each of
+  /// its three passes, and the last dropped it there (trial1 seed 1, full mode: 0.38 covered).
+  double position_max_speed_m_s = 2.0;
+  double damping = 1.0;             ///< speed taken off per m/s of drift off the pass (velocity known)
   double centre_tolerance_m = 0.25;
   double lost_centring_s = 10.0;    ///< out of view this long while centring (over the estimate): ABORTED
   double lost_descending_s = 3.0;   ///< out of view this long while descending on the pixel servo: ABORTED
@@ -295,6 +300,8 @@ struct BlanketParams {
     v.value("centre_tolerance_px", centre_tolerance_px, "centred over the fire within [px]", positive<double>());
     v.value("position_gain_1_s", position_gain_1_s, "body speed per metre of horizontal offset, with the fire placed in the map [1/s]", positive<double>());
     v.value("integral_1_s", integral_1_s, "integral over proportional gain of the position servo [1/s]", {.min = 0.0, .max = 10.0});
+    v.value("position_max_speed_m_s", position_max_speed_m_s, "position servo speed limit, with the fire placed in the map [m/s]", positive<double>());
+    v.value("damping", damping, "position servo: speed taken off per m/s of drift", {.min = 0.0, .max = 10.0});
     v.value("centre_tolerance_m", centre_tolerance_m, "centred over the fire within, with the fire placed in the map [m]", positive<double>());
     v.value("lost_centring_s", lost_centring_s, "fire out of view this long while centring aborts [s]", positive<double>());
     v.value("lost_descending_s", lost_descending_s, "fire out of view this long while descending aborts [s]", positive<double>());
@@ -382,8 +389,6 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   std::optional<Eigen::Vector3d> confirm_ref_;
   /// Body x speed that holds the attack distance (the servo steps once per call: call it once a step).
   double standoffHold(double dt);
-  /// The measured velocity in the yaw-aligned body frame (zero when unknown).
-  static Eigen::Vector3d bodyVelocity(const PlatformState& s);
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   control::PiServo metric_servo_;
   Time last_step_, last_in_reach_, last_command_;
@@ -391,6 +396,7 @@ class UavWaterBehaviour final : public ExtinguishBehaviour {
   Eigen::Vector3d velocity_estimate_ = Eigen::Vector3d::Zero();  ///< what the autopilot flies of it now
   control::GustEstimator gust_;                                  ///< UavServoParams::estimate_gust
   Time gust_pose_stamp_{};
+  bool gust_paused_ = false;  ///< held: the guard flies other commands than these, so no updates
   std::optional<Eigen::Vector3d> seen_from_;  ///< where the UAV was when it last saw the fire (map)
   Eigen::Vector3d indoor_hold_at_ = Eigen::Vector3d::Zero();  ///< indoors: where the attack began (map)
   control::PiServo indoor_hold_;

@@ -20,9 +20,13 @@ struct PlatformState {
   bool airborne = false;   ///< UAVs: flying (off the ground, autopilot in the air)
   /// The mean wind the station's anemometer measured, map axes [m/s]; nothing without one.
   std::optional<Eigen::Vector3d> wind;
-  /// UAVs: the station holds it apart from another UAV (its commands are overridden meanwhile:
-  /// no progress then is not a stall).
+  /// UAVs: held apart from another UAV, by the station or yielding to it without the station
+  /// (no progress then is not a stall; FlyThrough backs out of its window).
   bool held = false;
+  /// The guard flies its own commands now (a hold it has begun), not the tasks': what their
+  /// servos would integrate meanwhile is the hold's offset, not a gust's. A hold that waits
+  /// (beside structure) is held but not overridden: the tasks' commands are flown.
+  bool overridden = false;
 };
 
 class Platform {
