@@ -228,7 +228,9 @@ TEST(RangeAssociation, AMapHitOnOpenGroundGoesOntoTheAltimetersPlaneButNotUnderA
   Segmentation seg;
   RangeInputs in;
   in.map = &grid;
-  const auto open = measureBlob(blob, seg, camera320(), view, in);
+  RangeParams snap;
+  snap.ground_snap_m = 0.5;
+  const auto open = measureBlob(blob, seg, camera320(), view, in, snap);
   EXPECT_EQ(open.source, RangeSource::Ground);
   EXPECT_NEAR(open.position.x(), 10.5, 1e-9);
   EXPECT_NEAR(open.position.z(), 0.0, 1e-9);
@@ -241,7 +243,7 @@ TEST(RangeAssociation, AMapHitOnOpenGroundGoesOntoTheAltimetersPlaneButNotUnderA
     for (int y = 0; y < g.size.y(); ++y) grid.set({x, y, 20}, map::CellState::Occupied);  // the slab, z 4.0..4.2
   // Seen from under the slab's edge height (a window), the ray reaches the ground below it.
   view.T_map_camera.translation() = Eigen::Vector3d(6.0, 0, 3.5);
-  const auto indoor = measureBlob(blob, seg, camera320(), view, in);
+  const auto indoor = measureBlob(blob, seg, camera320(), view, in, snap);
   EXPECT_EQ(indoor.source, RangeSource::Map);
   EXPECT_NEAR(indoor.position.z(), 0.2, 1e-6);
 }

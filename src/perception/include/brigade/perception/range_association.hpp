@@ -59,7 +59,9 @@ struct RangeParams {
   /// cell high (0.6 m along a ray 20 deg down), and an oblique blob's median LIDAR range is not
   /// its centroid's (the blanket's fire was 0.33 m off). Open sky only: an indoor fire seen
   /// through a window beside the ground became an outdoor one (default seed 14) [m]; 0: off.
-  double ground_snap_m = 0.5;
+  /// Off by default: with the open-sky test it still made a fire report 3.4 m off of default seed
+  /// 10's indoor fire, the M600 was sent to it as a facade fire and met the annex roof.
+  double ground_snap_m = 0.0;
   void visit(ParamVisitor& v) {
     v.value("ground_snap_m", ground_snap_m, "hits this near the altimeter's open ground go onto its plane [m] (0: off)", {.min = 0.0, .max = 2.0});
     v.value("shared_angle_sigma_rad", shared_angle_sigma_rad, "angle error every frame from a viewpoint shares [rad]", {.min = 0.0, .max = 0.5});
