@@ -14,7 +14,7 @@ SeparationGuard::SeparationGuard(comm::Bus& bus, std::string robot, GroundBox se
 
 void SeparationGuard::watchPeers(const std::vector<std::string>& earlier, const std::vector<std::string>& later) {
   for (const auto& name : earlier)
-    subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { peers_[r.robot] = r; }));
+    subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { earlier_[r.robot] = r; }));
   for (const auto& name : later)
     subscriptions_.push_back(bus_->subscribe<msgs::RobotState>(name + "/state", [this](const msgs::RobotState& r) { later_[r.robot] = r; }));
 }
@@ -30,14 +30,14 @@ std::vector<SeparationGuard::Peer> SeparationGuard::freshPeers(const std::map<st
 }
 
 std::optional<Eigen::Vector3d> SeparationGuard::closestApproach(const std::vector<Peer>& peers, const Eigen::Vector3d& p,
-                                                                const std::optional<Eigen::Vector3d>& velocity, double within, double predict_s) {
+                                                                const std::optional<Eigen::Vector3d>& velocity, double within) const {
   std::optional<Eigen::Vector3d> nearest;
   double best = within;
   for (const Peer& peer : peers) {
-    // The closest approach within predict_s.
+    // The closest approach within peer_predict_s.
     const Eigen::Vector3d rel = peer.position - p;
     const Eigen::Vector3d closing = peer.velocity - velocity.value_or(Eigen::Vector3d::Zero());
-    const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, predict_s) : 0.0;
+    const double t = closing.squaredNorm() > 1e-9 ? std::clamp(-rel.dot(closing) / closing.squaredNorm(), 0.0, params_.peer_predict_s) : 0.0;
     const double d = std::min(rel.norm(), (rel + closing * t).norm());
     if (d < best) best = d, nearest = peer.position;
   }
@@ -61,13 +61,12 @@ bool SeparationGuard::structureBetween(const Eigen::Vector3d& a, const Eigen::Ve
 }
 
 std::optional<Eigen::Vector3d> SeparationGuard::peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const {
-  return closestApproach(inTheOpen(freshPeers(peers_), p), p, velocity, peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m,
-                         params_.peer_predict_s);
+  return closestApproach(inTheOpen(freshPeers(earlier_), p), p, velocity, peer_hold_ ? params_.peer_release_distance_m : params_.peer_hold_distance_m);
 }
 
 std::optional<Eigen::Vector3d> SeparationGuard::nearestPeer(const Eigen::Vector3d& p) const {
   std::optional<Eigen::Vector3d> nearest;
-  for (const Peer& peer : freshPeers(peers_))
+  for (const Peer& peer : freshPeers(earlier_))
     if (!nearest || (peer.position - p).norm() < (*nearest - p).norm()) nearest = peer.position;
   return nearest;
 }
@@ -137,7 +136,7 @@ msgs::VelocityCommand SeparationGuard::filter(const msgs::VelocityCommand& comma
   bool brake = false;
   if (!hold_now && teamLate())
     brake = hold_now = closestApproach(inTheOpen(freshPeers(later_, true), p), p, velocity,
-                                       params_.peer_brake_distance_m + (peer_brake_ ? 0.5 : 0.0), params_.peer_predict_s).has_value();
+                                       params_.peer_brake_distance_m + (peer_brake_ ? 0.5 : 0.0)).has_value();
   peer_brake_ = brake;
   const double back_off_within = by_peer ? std::max(params_.clear_distance_m, params_.peer_release_distance_m) : params_.clear_distance_m;
   if (hold_now && (hold_point_ || !besideStructure(p))) {

@@ -78,9 +78,8 @@ void Station::start() {
 }
 
 bool Station::launched(const std::string& robot) const {
-  for (const auto& t : robots_)
-    if (t.spec.name == robot) return t.launched;
-  return false;
+  const Tracked* t = tracked(robot);
+  return t && t->launched;
 }
 
 bool Station::fresh(const std::string& robot) const {
@@ -208,11 +207,8 @@ void Station::supervise() {
   // Swaps end after swap_s once the pair is apart.
   const double now_s = now_t.seconds();
   for (auto it = swapped_.begin(); it != swapped_.end();) {
-    const auto find = [&](const std::string& n) {
-      return std::find_if(robots_.begin(), robots_.end(), [&](const Tracked& t) { return t.spec.name == n; });
-    };
-    const auto a = find(it->first.first), b = find(it->first.second);
-    const auto d = a != robots_.end() && b != robots_.end() ? airborneApart(*a, *b) : std::nullopt;
+    const Tracked *a = tracked(it->first.first), *b = tracked(it->first.second);
+    const auto d = a && b ? airborneApart(*a, *b) : std::nullopt;
     if (now_s >= it->second && (!d || d->closest_m > hold_at + params_.release_margin_m)) {
       logger("station")->info("{} and {}: apart, {} goes first again", it->first.first, it->first.second, it->first.first);
       it = swapped_.erase(it);
@@ -266,8 +262,8 @@ void Station::supervise() {
   // Deadlocks: a UAV held for one braked for it that gets no farther from it swaps with it.
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     Tracked& b = robots_[j];
-    const auto i = b.held_for ? std::find_if(robots_.begin(), robots_.end(), [&](const Tracked& t) { return t.spec.name == *b.held_for; }) : robots_.end();
-    const auto d = i != robots_.end() && i->braked_for == b.spec.name ? airborneApart(*i, b) : std::nullopt;
+    Tracked* i = b.held_for ? tracked(*b.held_for) : nullptr;
+    const auto d = i && i->braked_for == b.spec.name ? airborneApart(*i, b) : std::nullopt;
     if (!d || params_.deadlock_s <= 0) {
       b.waiting_since_s = -1;
       continue;
@@ -277,8 +273,7 @@ void Station::supervise() {
       b.waiting_since_s = now_s;
       b.waiting_apart_m = apart;
     } else if (now_s - b.waiting_since_s > params_.deadlock_s) {
-      const std::size_t ia = static_cast<std::size_t>(i - robots_.begin());
-      const auto key = ia < j ? std::make_pair(i->spec.name, b.spec.name) : std::make_pair(b.spec.name, i->spec.name);
+      const auto key = swapKey(static_cast<std::size_t>(i - robots_.data()), j);
       if (swapped_.erase(key) == 0) swapped_[key] = now_s + params_.swap_s;
       ++stats_.swaps;
       logger("station")->info("{}: held {:.0f} s {:.1f} m from {}, which waits for it: {} goes first", b.spec.name, now_s - b.waiting_since_s,
@@ -301,10 +296,19 @@ void Station::supervise() {
   if (params_.retask) retask();
 }
 
-bool Station::yieldsTo(std::size_t i, std::size_t j) const {
-  const std::size_t first = std::min(i, j), second = std::max(i, j);
-  const bool swapped = swapped_.count({robots_[first].spec.name, robots_[second].spec.name}) > 0;
-  return (i > j) != swapped;
+std::pair<std::string, std::string> Station::swapKey(std::size_t i, std::size_t j) const {
+  return {robots_[std::min(i, j)].spec.name, robots_[std::max(i, j)].spec.name};
+}
+
+bool Station::yieldsTo(std::size_t i, std::size_t j) const { return (i > j) != (swapped_.count(swapKey(i, j)) > 0); }
+
+const Station::Tracked* Station::tracked(const std::string& name) const {
+  const auto it = std::find_if(robots_.begin(), robots_.end(), [&](const Tracked& t) { return t.spec.name == name; });
+  return it == robots_.end() ? nullptr : &*it;
+}
+
+Station::Tracked* Station::tracked(const std::string& name) {
+  return const_cast<Tracked*>(static_cast<const Station&>(*this).tracked(name));
 }
 
 void Station::retask() {
@@ -374,9 +378,7 @@ void Station::award(std::size_t index) {
     if (b.refused) continue;
     const auto st = states_.find(name);
     if (st != states_.end() && (inc.kind == msgs::FireKind::Outdoor ? !st->second.has_blanket : st->second.water_litres <= 0)) continue;
-    Tracked* t = nullptr;
-    for (auto& r : robots_)
-      if (r.spec.name == name) t = &r;
+    Tracked* t = tracked(name);
     if (!t) continue;
     ++bids;
     if (!best || b.path_cost_m < best->path_cost_m) best = &b, winner = t;

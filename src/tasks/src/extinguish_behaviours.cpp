@@ -249,7 +249,6 @@ double UavWaterBehaviour::standoffHold(double dt) {
   return standoff_servo_(Eigen::Vector3d(ahead - standoff_m_, 0, 0), dt, bodyVelocity(s)).x();
 }
 
-
 void UavWaterBehaviour::command(Time now, const Eigen::Vector3d& v, double yaw_rate) {
   // The autopilot follows the command behind a first-order lag: the drops leave with that.
   const double dt = std::clamp(toSeconds(now - last_command_), 0.0, 1.0);
@@ -276,7 +275,6 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
   feedback.water_used_l = result.water_used_l = water_start_ - ext_.waterLitres();
   const double dt = toSeconds(now - last_step_);
   last_step_ = now;
-  // The gust estimate follows every new pose, from the attack's start.
   // Held, the guard flies its own commands: what the servos integrate meanwhile is the hold's
   // offset, not a gust's (wound up over a station's brake to 3 m/s, they threw default seed 18's
   // M600 into the wall when the brake lapsed), so they start over when released.
@@ -286,8 +284,8 @@ TaskStep UavWaterBehaviour::step(Time now, FireExtinguishFeedback& feedback, Fir
     confirm_servo_.reset();
     indoor_hold_.reset();
   }
-  // Held, the drift against these commands is not a gust either: the gust estimate starts over
-  // from the measured velocity when released.
+  // The gust estimate follows every new pose, from the attack's start. Held, the drift against
+  // these commands is not a gust either: it starts over from the measured velocity when released.
   if (!is_indoor_ && facade_.estimate_gust && state.stamp > gust_pose_stamp_) {
     const double since = toSeconds(state.stamp - gust_pose_stamp_);
     if (state.overridden) {

@@ -103,12 +103,12 @@ class SeparationGuard {
   mutable Time last_hold_step_;
   std::optional<msgs::HoldCommand> hold_;
   std::optional<msgs::TeamState> team_;
-  std::map<std::string, msgs::RobotState> peers_;  ///< the earlier robots, as they report themselves
+  std::map<std::string, msgs::RobotState> earlier_;  ///< the earlier robots, as they report themselves
   std::map<std::string, msgs::RobotState> later_;  ///< the later robots, as they report themselves
   mutable bool peer_hold_ = false;
   mutable bool peer_brake_ = false;
   bool stationHold() const { return hold_ && hold_->hold; }
-  /// The earlier UAV to yield to now, from the peers' own reports (stale team state only).
+  /// A robot as it reports itself (without the station's word).
   struct Peer {
     Eigen::Vector3d position, velocity;  ///< carried to now from its report
   };
@@ -117,8 +117,8 @@ class SeparationGuard {
   /// Those of `peers` with no structure between them and `p`.
   std::vector<Peer> inTheOpen(std::vector<Peer> peers, const Eigen::Vector3d& p) const;
   /// The nearest of `peers` nearer than `within` now or within peer_predict_s (closing at `velocity`).
-  static std::optional<Eigen::Vector3d> closestApproach(const std::vector<Peer>& peers, const Eigen::Vector3d& p,
-                                                        const std::optional<Eigen::Vector3d>& velocity, double within, double predict_s);
+  std::optional<Eigen::Vector3d> closestApproach(const std::vector<Peer>& peers, const Eigen::Vector3d& p,
+                                                 const std::optional<Eigen::Vector3d>& velocity, double within) const;
   std::optional<Eigen::Vector3d> nearestPeer(const Eigen::Vector3d& p) const;
   /// An earlier peer nearer than the hold distance now or within peer_predict_s.
   std::optional<Eigen::Vector3d> peerTooClose(const Eigen::Vector3d& p, const std::optional<Eigen::Vector3d>& velocity) const;

@@ -161,6 +161,10 @@ class Station {
   };
   /// Does robots_[i] yield to robots_[j] (the later one of a pair, unless a deadlock swapped them)?
   bool yieldsTo(std::size_t i, std::size_t j) const;
+  /// The pair's key in swapped_: (earlier, later) by launch order.
+  std::pair<std::string, std::string> swapKey(std::size_t i, std::size_t j) const;
+  const Tracked* tracked(const std::string& name) const;  ///< nullptr when the team has no such robot
+  Tracked* tracked(const std::string& name);
   /// Pairs (earlier, later) swapped by a deadlock, with the earliest time the swap may end [s].
   std::map<std::pair<std::string, std::string>, double> swapped_;
   void supervise();
